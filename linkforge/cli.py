@@ -1,0 +1,187 @@
+"""The linkforge command line: each command parses its options and calls one library function.
+
+Commands outside design/kinematics live next to their library (`linkforge/<pkg>/commands.py`) and
+are imported lazily, so `linkforge solve` never imports torch or a simulator.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import sys
+from pathlib import Path
+
+import click
+
+from linkforge import __version__
+from linkforge.errors import LinkforgeError
+
+LAZY_COMMANDS = {
+    "check": "linkforge.check.commands:check",
+    "sim": "linkforge.check.commands:sim",
+    "train": "linkforge.rl.commands:train",
+    "play": "linkforge.rl.commands:play",
+    "export-policy": "linkforge.rl.commands:export_policy",
+    "bench": "linkforge.bench.commands:bench",
+    "study": "linkforge.bench.commands:study",
+}
+
+
+def fail(message: str) -> "NoReturn":  # noqa: F821
+    """One line on stderr and exit code 2."""
+    click.echo(f"linkforge: error: {message}", err=True)
+    sys.exit(2)
+
+
+class LinkforgeGroup(click.Group):
+    """A group whose every error is one stderr line with exit code 2 (never a traceback)."""
+
+    def list_commands(self, ctx):
+        return sorted(set(super().list_commands(ctx)) | set(LAZY_COMMANDS))
+
+    def get_command(self, ctx, name):
+        if name in LAZY_COMMANDS:
+            mod, attr = LAZY_COMMANDS[name].split(":")
+            try:
+                return getattr(importlib.import_module(mod), attr)
+            except ImportError as exc:
+                fail(f"command {name!r} is unavailable: {exc}")
+        return super().get_command(ctx, name)
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        try:
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.exceptions.Exit as exc:
+            sys.exit(exc.exit_code)
+        except click.exceptions.Abort:
+            click.echo("linkforge: aborted", err=True)
+            sys.exit(130)
+        except click.UsageError as exc:
+            fail(exc.format_message().replace("\n", " "))
+        except LinkforgeError as exc:
+            fail(str(exc).replace("\n", " "))
+        except KeyboardInterrupt:
+            click.echo("linkforge: interrupted", err=True)
+            sys.exit(130)
+        if isinstance(rv, int) and rv:
+            sys.exit(rv)
+        sys.exit(0)
+
+
+@click.group(cls=LinkforgeGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="linkforge")
+def cli():
+    """linkforge: closed-loop robot limbs, from a few numbers to printable parts, simulator models
+    and trained policies.
+
+    \b
+    Example:
+      linkforge build --type bennett --alpha 30 --out build/
+    """
+
+
+def _design_options(fn):
+    opts = [
+        click.option("--type", "type_", type=click.Choice(["bennett", "planar", "spherical"]),
+                     default=None, help="Loop type (default: the preset's)."),
+        click.option("--a", type=float, default=None, help="Length a of links 1 and 3, metres."),
+        click.option("--b", type=float, default=None, help="Length b of links 2 and 4, metres."),
+        click.option("--alpha", type=float, default=None, help="Twist alpha of links 1 and 3, degrees."),
+        click.option("--beta", type=float, default=None, help="Twist beta of links 2 and 4, degrees."),
+        click.option("--branch", type=int, default=None,
+                     help="Assembly branch: 0 crossed (Bennett, antiparallelogram), 1 parallel (parallelogram)."),
+        click.option("--preset", type=click.Choice(["paper", "paper-planar", "paper-spherical"]),
+                     default="paper", show_default=True, help="Where unspecified values come from."),
+    ]
+    for opt in reversed(opts):
+        fn = opt(fn)
+    return fn
+
+
+def _make_design(type_, a, b, alpha, beta, branch, preset, wheel=False):
+    from linkforge.design import design
+
+    return design(type=type_, a=a, b=b, alpha_deg=alpha, beta_deg=beta, branch=branch,
+                  preset=preset, wheel=wheel)
+
+
+@cli.command()
+@_design_options
+@click.option("--input-angle", type=float, required=True, help="theta1 of the DH loop, degrees.")
+@click.option("--json", "as_json", is_flag=True, help="Print exactly one JSON document.")
+def solve(type_, a, b, alpha, beta, branch, preset, input_angle, as_json):
+    """Solve the 4R loop exactly for one input angle.
+
+    \b
+    Example:
+      linkforge solve --type bennett --alpha 30 --input-angle 60 --json
+    """
+    from linkforge.kinematics.dh import dh_transform
+    from linkforge.kinematics.loop import dh_rows, solve_loop
+
+    if not math.isfinite(input_angle):
+        raise LinkforgeError(f"input-angle = {input_angle!r} is invalid: it must be a finite number of degrees")
+    d = _make_design(type_, a, b, alpha, beta, branch, preset)
+    loop = d.loop
+    sol = solve_loop(loop, math.radians(input_angle))
+    arow, alrow = dh_rows(loop)
+    th = sol.theta
+    T1 = dh_transform(th[0], arow[0], alrow[0])
+    T2 = dh_transform(th[1], arow[1], alrow[1])
+    foot = (T1 @ T2 @ [d.limb.foot_ext, 0.0, 0.0, 1.0])[:3]
+    doc = {
+        "type": loop.type,
+        "params": {"a": loop.a, "b": loop.b, "alpha_deg": math.degrees(loop.alpha),
+                   "beta_deg": math.degrees(loop.beta)},
+        "branch": loop.branch,
+        "dh": [{"a": float(arow[i]), "alpha": float(alrow[i]), "d": 0.0, "theta": float(th[i])} for i in range(4)],
+        "foot": [float(v) for v in foot],
+        "closure_residual": float(sol.residual),
+    }
+    if as_json:
+        click.echo(json.dumps(doc))
+        return
+    click.echo(f"{loop.type} loop, branch {loop.branch}, K = {loop.K:.6g}")
+    click.echo(f"{'joint':>5} {'a (m)':>10} {'alpha (deg)':>12} {'theta (deg)':>12}")
+    for i, row in enumerate(doc["dh"], 1):
+        click.echo(f"{i:>5} {row['a']:>10.4f} {math.degrees(row['alpha']):>12.4f} {math.degrees(row['theta']):>12.4f}")
+    click.echo(f"foot (DH frame 0, m): [{', '.join(f'{v:.5f}' for v in doc['foot'])}]")
+    click.echo(f"closure residual: {doc['closure_residual']:.2e}")
+
+
+@cli.command()
+@_design_options
+@click.option("--wheel", is_flag=True, help="The wheel-leg variant: a driven wheel at each foot.")
+@click.option("--out", type=click.Path(path_type=Path), default=Path("build"), show_default=True,
+              help="Output directory (written atomically).")
+@click.option("--formats", default=None, help="Comma-separated formats (default: all). Use 'all' or a subset.")
+@click.option("--collision", type=click.Choice(["primitives", "hulls", "mesh"]), default="primitives",
+              show_default=True, help="Collision geometry in the simulator models.")
+@click.option("--cache-dir", type=click.Path(path_type=Path), default=None,
+              help="coacd hull cache (default: ~/.cache/linkforge).")
+@click.option("--force", is_flag=True, help="Replace an existing output directory.")
+def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collision, cache_dir, force):
+    """Build a robot: design, printable parts and a model for every simulator.
+
+    \b
+    Example:
+      linkforge build --type bennett --alpha 30 --out build/ --force
+      linkforge build --type planar --formats stl,mjcf --out build/planar
+    """
+    from linkforge.build import build as run_build
+
+    d = _make_design(type_, a, b, alpha, beta, branch, preset, wheel)
+    written = run_build(d, out, formats=formats, force=force, collision=collision, cache_dir=cache_dir,
+                        progress=lambda m: click.echo(f"  {m}", err=True))
+    click.echo(f"wrote {len(written)} files to {out}/ ({d.name}):")
+    for p in written:
+        click.echo(f"  {out / p}")
+
+
+def main():
+    cli()
+
+
+if __name__ == "__main__":
+    main()

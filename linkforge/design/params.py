@@ -1,0 +1,293 @@
+"""Frozen descriptions of what a user specifies: the 4R loop, the co-axial limb and the robot.
+
+Angles are stored in radians; lengths in metres. Every constructor validates and raises
+DesignError with the parameter, its value and the valid range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, replace
+
+from linkforge.errors import DesignError
+
+LOOP_TYPES = ("bennett", "planar", "spherical")
+BRANCHES = {0: "crossed", 1: "parallel"}
+_RATIO_RTOL = 1e-6
+
+
+def _deg(x: float) -> float:
+    return math.degrees(x)
+
+
+def _check_length(name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise DesignError(f"{name} = {value!r} m is invalid: a link length must be a finite number > 0 m")
+
+
+def _check_twist(name: str, value: float) -> None:
+    if not (math.isfinite(value) and 0.0 < value < math.pi):
+        raise DesignError(
+            f"{name} = {_deg(value):g} deg is invalid: a twist angle must lie in (0, 180) deg"
+        )
+
+
+@dataclass(frozen=True)
+class LoopDesign:
+    """The 4R loop in standard DH, loop order (a, alpha), (b, beta), (a, alpha), (b, beta), d = 0.
+
+    branch 0 ("crossed") is the Bennett family: theta3 = -theta1, theta4 = -theta2 (the
+    antiparallelogram in the planar limit). branch 1 ("parallel") is theta3 = theta1,
+    theta4 = theta2 (the parallelogram); a skew Bennett loop has no such branch.
+    """
+
+    type: str
+    a: float
+    b: float
+    alpha: float
+    beta: float
+    branch: int = 0
+
+    def __post_init__(self):
+        if self.type not in LOOP_TYPES:
+            raise DesignError(f"type = {self.type!r} is invalid: choose one of {', '.join(LOOP_TYPES)}")
+        if self.branch not in BRANCHES:
+            raise DesignError(f"branch = {self.branch!r} is invalid: choose 0 (crossed) or 1 (parallel)")
+        if self.type == "bennett":
+            _check_length("a", self.a)
+            _check_length("b", self.b)
+            _check_twist("alpha", self.alpha)
+            _check_twist("beta", self.beta)
+            if abs(self.alpha - self.beta) < 1e-9:
+                raise DesignError(
+                    f"alpha = beta = {_deg(self.alpha):g} deg is degenerate: a Bennett loop needs alpha != beta"
+                )
+            ra, rb = self.a / math.sin(self.alpha), self.b / math.sin(self.beta)
+            if abs(ra - rb) > _RATIO_RTOL * max(ra, rb):
+                raise DesignError(
+                    f"a/sin(alpha) = {ra:.6g} m != b/sin(beta) = {rb:.6g} m: a Bennett loop needs equal ratios"
+                )
+            if self.branch != 0:
+                raise DesignError(
+                    "branch = 1 is invalid for a bennett loop: a skew Bennett loop closes only on branch 0 (crossed)"
+                )
+        elif self.type == "planar":
+            _check_length("a", self.a)
+            _check_length("b", self.b)
+            if self.alpha != 0.0 or self.beta != 0.0:
+                raise DesignError("alpha and beta must be 0 deg for a planar loop (all joint axes parallel)")
+            if self.branch == 0 and abs(self.a - self.b) < 1e-12:
+                raise DesignError(
+                    f"a = b = {self.a:g} m is invalid for the planar crossed branch (antiparallelogram): "
+                    "it needs a != b; use --branch 1 (parallelogram) for equal lengths"
+                )
+        else:  # spherical
+            if self.a != 0.0 or self.b != 0.0:
+                raise DesignError("a and b must be 0 m for a spherical loop (all joint axes through one point)")
+            _check_twist("alpha", self.alpha)
+            _check_twist("beta", self.beta)
+            if abs(self.alpha - self.beta) < 1e-9:
+                raise DesignError(
+                    f"alpha = beta = {_deg(self.alpha):g} deg is degenerate: a spherical loop needs alpha != beta"
+                )
+            if self.branch == 1 and abs(self.alpha + self.beta - math.pi) < 1e-9:
+                raise DesignError(
+                    "branch = 1 is degenerate for alpha + beta = 180 deg: the parallel spherical branch "
+                    "does not move; use branch 0"
+                )
+
+    @property
+    def K(self) -> float:
+        """tan(theta1/2) tan(theta2/2) on this loop's branch."""
+        if self.type == "planar":
+            return (self.b + self.a) / (self.b - self.a) if self.branch == 0 else 1.0
+        s, d = (self.beta + self.alpha) / 2.0, (self.beta - self.alpha) / 2.0
+        if self.branch == 0:
+            return math.sin(s) / math.sin(d)
+        return math.cos(s) / math.cos(d)
+
+    @classmethod
+    def from_user(
+        cls,
+        type: str,
+        a: float | None = None,
+        b: float | None = None,
+        alpha_deg: float | None = None,
+        beta_deg: float | None = None,
+        branch: int | None = None,
+        default_length: float = 0.134,
+        default_alpha_deg: float = 45.0,
+    ) -> "LoopDesign":
+        """Complete a partial specification the way the CLI documents it.
+
+        bennett: any three of a, b, alpha, beta give the fourth; with fewer, the rest come from the
+        equilateral Bennett (beta = 180 - alpha, a = b = default_length). planar: twists are 0.
+        spherical: lengths are 0.
+        """
+        if type not in LOOP_TYPES:
+            raise DesignError(f"type = {type!r} is invalid: choose one of {', '.join(LOOP_TYPES)}")
+        for name, v in (("a", a), ("b", b)):
+            if v is not None:
+                _check_length(name, v)
+        for name, v in (("alpha", alpha_deg), ("beta", beta_deg)):
+            if v is not None and not (math.isfinite(v) and 0.0 < v < 180.0):
+                raise DesignError(f"{name} = {v:g} deg is invalid: a twist angle must lie in (0, 180) deg")
+        if type == "planar":
+            if alpha_deg not in (None, 0.0) or beta_deg not in (None, 0.0):
+                raise DesignError("alpha and beta must be 0 deg (or left out) for a planar loop")
+            br = 1 if branch is None else branch
+            a_ = default_length if a is None else a
+            b_ = a_ if b is None else b
+            if branch is None and abs(a_ - b_) > 1e-12:
+                br = 1
+            return cls("planar", a_, b_, 0.0, 0.0, br)
+        if type == "spherical":
+            if a not in (None, 0.0) or b not in (None, 0.0):
+                raise DesignError("a and b must be 0 m (or left out) for a spherical loop")
+            al = default_alpha_deg if alpha_deg is None else alpha_deg
+            be = (180.0 - al) if beta_deg is None else beta_deg
+            return cls("spherical", 0.0, 0.0, math.radians(al), math.radians(be), 0 if branch is None else branch)
+        # bennett
+        given = sum(v is not None for v in (a, b, alpha_deg, beta_deg))
+        if given == 4:
+            return cls("bennett", a, b, math.radians(alpha_deg), math.radians(beta_deg), branch or 0)
+        if given == 3:
+            if a is None:
+                a = b * math.sin(math.radians(alpha_deg)) / math.sin(math.radians(beta_deg))
+            elif b is None:
+                b = a * math.sin(math.radians(beta_deg)) / math.sin(math.radians(alpha_deg))
+            else:
+                s = (a / b) * math.sin(math.radians(beta_deg if alpha_deg is None else alpha_deg))
+                if not (0.0 < s <= 1.0):
+                    missing = "alpha" if alpha_deg is None else "beta"
+                    raise DesignError(
+                        f"{missing} cannot be derived: sin({missing}) = {s:.6g} must lie in (0, 1] "
+                        f"for a = {a:g} m, b = {b:g} m"
+                    )
+                x = math.degrees(math.asin(s))
+                # Of the two solutions (x, 180 - x) take the one that makes alpha + beta = 180 when
+                # a = b (equilateral), otherwise the acute one.
+                if alpha_deg is None:
+                    alpha_deg = 180.0 - x if abs(a - b) < 1e-12 else x
+                    if abs(alpha_deg - beta_deg) < 1e-9:
+                        alpha_deg = 180.0 - alpha_deg
+                else:
+                    beta_deg = 180.0 - x if abs(a - b) < 1e-12 else x
+                    if abs(alpha_deg - beta_deg) < 1e-9:
+                        beta_deg = 180.0 - beta_deg
+            return cls("bennett", a, b, math.radians(alpha_deg), math.radians(beta_deg), branch or 0)
+        # Fewer than three: the equilateral Bennett from the preset.
+        if alpha_deg is None and beta_deg is None:
+            alpha_deg = default_alpha_deg
+        if alpha_deg is None:
+            alpha_deg = 180.0 - beta_deg
+        if beta_deg is None:
+            beta_deg = 180.0 - alpha_deg
+        if a is None and b is None:
+            a = default_length
+        if a is None:
+            a = b * math.sin(math.radians(alpha_deg)) / math.sin(math.radians(beta_deg))
+        if b is None:
+            b = a * math.sin(math.radians(beta_deg)) / math.sin(math.radians(alpha_deg))
+        return cls("bennett", a, b, math.radians(alpha_deg), math.radians(beta_deg), branch or 0)
+
+    def to_dict(self) -> dict:
+        return {
+            "type": self.type,
+            "a": self.a,
+            "b": self.b,
+            "alpha_deg": _deg(self.alpha),
+            "beta_deg": _deg(self.beta),
+            "branch": self.branch,
+            "branch_name": BRANCHES[self.branch],
+            "K": self.K,
+        }
+
+
+@dataclass(frozen=True)
+class LimbDesign:
+    """The paper's co-axial limb: a hip motor (axis along the body), then two co-axial motors that
+    drive link 1 and link 4, the two links meeting at loop joint 1. The foot is the point
+    `foot_ext` along the x axis of DH frame 2 (the extension of link 2 past loop joint 3).
+
+    hip_offset: lateral distance from the hip axis to the loop's joint-1 point, metres.
+    home_height: the standing height the home pose is solved for (foot below the hip axis), metres.
+    """
+
+    loop: LoopDesign
+    foot_ext: float = 0.171  # m, facts.md: foot point 0.171 m from the distal joint's axis (repository)
+    hip_offset: float = 0.045  # m, co-axial module width outboard of the hip motor (XM430 depth 34 mm + clutch)
+    home_height: float = 0.26  # m, standing height of the home pose
+    motor: str = "XM430-W210"
+    wheel: bool = False
+    wheel_radius: float = 0.04  # m
+    wheel_motor: str = "XW540-T140"
+
+    def __post_init__(self):
+        _check_length("foot_ext", self.foot_ext)
+        if not (math.isfinite(self.hip_offset) and 0.0 <= self.hip_offset < 0.5):
+            raise DesignError(f"hip_offset = {self.hip_offset!r} m is invalid: it must lie in [0, 0.5) m")
+        _check_length("home_height", self.home_height)
+        from linkforge.design.hardware import MOTORS
+
+        for name in (self.motor, self.wheel_motor):
+            if name not in MOTORS:
+                raise DesignError(f"motor = {name!r} is unknown: choose one of {', '.join(MOTORS)}")
+        if self.wheel:
+            _check_length("wheel_radius", self.wheel_radius)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["loop"] = self.loop.to_dict()
+        return d
+
+
+@dataclass(frozen=True)
+class BodyDesign:
+    """The body frame the four limbs snap onto (x forward, y left, z up)."""
+
+    length: float = 0.30  # m, hip-to-hip along x
+    width: float = 0.12  # m, hip-to-hip along y
+    height: float = 0.06  # m, frame thickness
+    mass: float = 0.522  # kg, repository body mass (facts.md)
+
+    def __post_init__(self):
+        for name in ("length", "width", "height", "mass"):
+            _check_length(name, getattr(self, name))
+
+
+@dataclass(frozen=True)
+class RobotDesign:
+    name: str
+    limb: LimbDesign
+    body: BodyDesign = field(default_factory=BodyDesign)
+    preset: str = "paper"
+    material: str = "PA12"
+    link_thickness: float = 0.006  # m, stacking offset of neighbouring scissor links
+    link_width: float = 0.014  # m, bar width
+
+    def __post_init__(self):
+        from linkforge.design.hardware import MATERIALS
+
+        if self.material not in MATERIALS:
+            raise DesignError(f"material = {self.material!r} is unknown: choose one of {', '.join(MATERIALS)}")
+        _check_length("link_thickness", self.link_thickness)
+        _check_length("link_width", self.link_width)
+
+    @property
+    def loop(self) -> LoopDesign:
+        return self.limb.loop
+
+    def with_limb(self, **changes) -> "RobotDesign":
+        return replace(self, limb=replace(self.limb, **changes))
+
+    def to_dict(self) -> dict:
+        return {
+            "name": self.name,
+            "preset": self.preset,
+            "material": self.material,
+            "link_thickness": self.link_thickness,
+            "link_width": self.link_width,
+            "limb": self.limb.to_dict(),
+            "body": asdict(self.body),
+        }

@@ -1,0 +1,242 @@
+"""The paper's co-axial limb: hip motor (axis along the body), then two co-axial motors driving
+links 1 and 4 of the 4R loop about loop joint 1; the foot rides on link 2.
+
+Frames (a left limb; right limbs are the mirror image, see `mirror_points`):
+  hip frame H: origin on the hip axis, axes of the body (x forward, y left, z up), rotated by the
+               hip motor angle q0 about x.
+  limb base L: origin at (0, hip_offset, 0) in H, x_L = -z_H (down), y_L = -x_H, z_L = +y_H: the
+               co-axial axis (loop joint 1, DH z0) points outboard.
+  DH frame 0 = L Rz(psi4), psi4 = psi4_home + qA         (link 4, driven by motor A)
+  link 1 angle = psi4 + theta1, theta1 = theta1_home + qB - qA   (driven by motor B)
+  foot = frame0 T1 T2 (foot_ext, 0, 0)
+Motor angles q = (q0, qA, qB) are zero at the home pose, where the foot stands home_height below
+the co-axial axis, directly under it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from linkforge.design.params import LimbDesign
+from linkforge.errors import DesignError, SingularityError, UnreachableError
+from linkforge.kinematics.dh import dh_transform
+from linkforge.kinematics.loop import LoopSolution, dh_rows, singular_mask, solve_loop
+
+R_L = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]])  # columns x_L, y_L, z_L in H
+MIRROR = np.diag([1.0, -1.0, 1.0])  # reflection across the body's sagittal plane
+_S = np.zeros((4, 4))
+_S[0, 1], _S[1, 0] = -1.0, 1.0  # d Rz / d theta = S Rz
+_GRID = 4096
+
+
+def mirror_points(p: np.ndarray) -> np.ndarray:
+    """A right limb's foot points from the left limb's (reflect y)."""
+    return np.asarray(p) @ MIRROR
+
+
+@dataclass(frozen=True)
+class IKResult:
+    q: np.ndarray  # (..., 3) motor angles
+    theta1: np.ndarray  # (...,) loop input angle
+    residual: np.ndarray  # (...,) |fk(q) - target|
+
+
+class CoaxialLimb:
+    def __init__(self, design: LimbDesign):
+        self.design = design
+        self.loop = design.loop
+        self._a, self._alpha = dh_rows(self.loop)
+
+    # ---- the loop in its own frame -------------------------------------------------------
+    def _local(self, theta1):
+        """Foot in DH frame 0, its derivative in theta1, and the loop solution."""
+        sol = solve_loop(self.loop, theta1, check_singular=False)
+        th = sol.theta
+        T1 = dh_transform(th[..., 0], self._a[0], self._alpha[0])
+        T2 = dh_transform(th[..., 1], self._a[1], self._alpha[1])
+        p = np.array([self.design.foot_ext, 0.0, 0.0, 1.0])
+        T2p = T2 @ p
+        f = (T1 @ T2p[..., None])[..., 0]
+        df = (_S @ f[..., None])[..., 0] + (T1 @ (_S @ T2p[..., None]))[..., 0] * sol.dtheta[..., 1:2]
+        return f[..., :3], df[..., :3], sol
+
+    @cached_property
+    def _grid(self):
+        t = np.linspace(0.0, 2 * np.pi, _GRID, endpoint=False) + np.pi / _GRID
+        f, df, _ = self._local(t)
+        return t, f, df
+
+    def radial(self, theta1):
+        """Distance of the foot from the co-axial axis, and the foot's offset along it."""
+        f, _, _ = self._local(theta1)
+        return np.hypot(f[..., 0], f[..., 1]), f[..., 2]
+
+    @cached_property
+    def home(self) -> tuple[float, float]:
+        """(theta1_home, psi4_home): the foot home_height below the co-axial axis, directly under it.
+
+        Of the input angles with that radial distance, the one in (0, pi) with the largest
+        d r / d theta1 (the most stretchable knee) is used.
+        """
+        t, f, df = self._grid
+        r = np.hypot(f[:, 0], f[:, 1])
+        g = r - self.design.home_height
+        idx = np.nonzero((np.sign(g[:-1]) != np.sign(g[1:])) & ~singular_mask(self.loop, t[:-1]))[0]
+        if idx.size == 0:
+            raise DesignError(
+                f"home_height = {self.design.home_height:g} m is unreachable: this limb's foot stays "
+                f"{r.min():.3f} to {r.max():.3f} m from the co-axial axis"
+            )
+        roots = []
+        for i in idx:
+            lo, hi = t[i], t[i + 1]
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                rm, _ = self.radial(mid)
+                if np.sign(rm - self.design.home_height) == np.sign(g[i]):
+                    lo = mid
+                else:
+                    hi = mid
+            roots.append(0.5 * (lo + hi))
+        roots = np.array(roots)
+        inside = roots[(roots > 0) & (roots < np.pi)]
+        pick = inside if inside.size else roots
+        slopes = np.abs(np.gradient(r)[np.searchsorted(t, pick).clip(0, _GRID - 1)])
+        th1 = float(pick[np.argmax(slopes)])
+        f0, _, _ = self._local(th1)
+        psi4 = float(-np.arctan2(f0[1], f0[0]))
+        return th1, psi4
+
+    # ---- motors to foot ------------------------------------------------------------------
+    def theta1(self, q) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        return self.home[0] + q[..., 2] - q[..., 1]
+
+    def loop_solution(self, q) -> LoopSolution:
+        return solve_loop(self.loop, self.theta1(q), check_singular=False)
+
+    def fk(self, q) -> np.ndarray:
+        """Foot position (..., 3) in the hip frame at q0 = 0 axes (origin on the hip axis)."""
+        return self._fk_and_jac(q, jac=False)[0]
+
+    def jacobian(self, q) -> np.ndarray:
+        """d foot / d (q0, qA, qB), shape (..., 3, 3)."""
+        return self._fk_and_jac(q, jac=True)[1]
+
+    def _fk_and_jac(self, q, jac: bool):
+        q = np.asarray(q, dtype=float)
+        th1 = self.theta1(q)
+        psi4 = self.home[1] + q[..., 1]
+        f, df, _ = self._local(th1)
+        c, s = np.cos(psi4), np.sin(psi4)
+        Rz = np.zeros(q.shape[:-1] + (3, 3))
+        Rz[..., 0, 0], Rz[..., 0, 1], Rz[..., 1, 0], Rz[..., 1, 1], Rz[..., 2, 2] = c, -s, s, c, 1.0
+        F = (Rz @ f[..., None])[..., 0]
+        o = np.array([0.0, self.design.hip_offset, 0.0])
+        pH = o + F @ R_L.T
+        c0, s0 = np.cos(q[..., 0]), np.sin(q[..., 0])
+        Rx = np.zeros(q.shape[:-1] + (3, 3))
+        Rx[..., 0, 0], Rx[..., 1, 1], Rx[..., 1, 2], Rx[..., 2, 1], Rx[..., 2, 2] = 1.0, c0, -s0, s0, c0
+        foot = (Rx @ pH[..., None])[..., 0]
+        if not jac:
+            return foot, None
+        dpsi = (_S[:3, :3] @ F[..., None])[..., 0]  # d F / d psi4
+        dth = (Rz @ df[..., None])[..., 0]  # d F / d theta1
+        dA = dpsi - dth
+        dB = dth
+        J = np.zeros(q.shape[:-1] + (3, 3))
+        J[..., :, 0] = np.cross(np.array([1.0, 0.0, 0.0]), foot)
+        J[..., :, 1] = (Rx @ (dA @ R_L.T)[..., None])[..., 0]
+        J[..., :, 2] = (Rx @ (dB @ R_L.T)[..., None])[..., 0]
+        return foot, J
+
+    # ---- singularities and reach ---------------------------------------------------------
+    def singular(self, q, tol: float = 1e-6) -> np.ndarray:
+        """True where the loop is flat or the foot Jacobian loses rank (|det J| / L^3 < tol)."""
+        scale = (self.loop.a + self.loop.b + self.design.foot_ext) ** 3
+        det = np.linalg.det(self.jacobian(q))
+        return singular_mask(self.loop, self.theta1(q)) | (np.abs(det) / scale < tol)
+
+    def ik(self, target, branch: int | None = None) -> IKResult:
+        """Motor angles that put the foot at target (..., 3), hip frame as in fk, foot below the hip.
+
+        branch: None picks the loop input angle nearest the home pose; k picks the k-th solution
+        in ascending theta1 in (0, 2 pi). Raises UnreachableError when any target cannot be reached.
+        """
+        tgt = np.asarray(target, dtype=float)
+        flat = tgt.reshape(-1, 3)
+        t, f, df = self._grid
+        w = self.design.hip_offset
+        D2 = (w + f[:, 2]) ** 2 + f[:, 0] ** 2 + f[:, 1] ** 2
+        dD2 = 2 * (w + f[:, 2]) * df[:, 2] + 2 * f[:, 0] * df[:, 0] + 2 * f[:, 1] * df[:, 1]
+        goal = np.sum(flat**2, axis=1)
+        g = D2[None, :] - goal[:, None]
+        cross = (np.sign(g[:, :-1]) != np.sign(g[:, 1:])) & ~singular_mask(self.loop, t[:-1])[None, :]
+        th1 = np.full(len(flat), np.nan)
+        for n in range(len(flat)):
+            idx = np.nonzero(cross[n])[0]
+            if idx.size == 0:
+                continue
+            # Linear interpolation between grid points, then Newton on the exact D^2.
+            roots = t[idx] - g[n, idx] * (t[idx + 1] - t[idx]) / (g[n, idx + 1] - g[n, idx])
+            if branch is None:
+                k = int(np.argmin(np.abs(np.angle(np.exp(1j * (roots - self.home[0]))))))
+            elif 0 <= branch < roots.size:
+                k = branch
+            else:
+                raise UnreachableError(
+                    f"branch = {branch} is invalid for target {flat[n].round(4).tolist()} m: "
+                    f"it has {roots.size} solution(s), choose 0..{roots.size - 1}"
+                )
+            th1[n] = roots[k]
+        for _ in range(8):
+            fl, dfl, _ = self._local(th1)
+            D2n = (w + fl[:, 2]) ** 2 + fl[:, 0] ** 2 + fl[:, 1] ** 2
+            dD2n = 2 * (w + fl[:, 2]) * dfl[:, 2] + 2 * fl[:, 0] * dfl[:, 0] + 2 * fl[:, 1] * dfl[:, 1]
+            th1 = th1 - (D2n - goal) / np.where(np.abs(dD2n) > 1e-12, dD2n, np.inf)
+        del dD2
+        fl, _, _ = self._local(th1)
+        r2 = fl[:, 0] ** 2 + fl[:, 1] ** 2
+        Fy = -flat[:, 0]
+        rem = r2 - Fy**2
+        bad = ~np.isfinite(th1) | (rem < 0)
+        if np.any(bad):
+            n = int(np.nonzero(bad)[0][0])
+            raise UnreachableError(
+                f"foot target = {flat[n].round(4).tolist()} m is unreachable: the limb reaches "
+                f"{np.sqrt(D2.min()):.3f} to {np.sqrt(D2.max()):.3f} m from the hip axis origin"
+            )
+        Fx = np.sqrt(rem)
+        psi4 = np.arctan2(Fy, Fx) - np.arctan2(fl[:, 1], fl[:, 0])
+        yH, zH = w + fl[:, 2], -Fx
+        q0 = np.arctan2(flat[:, 2], flat[:, 1]) - np.arctan2(zH, yH)
+        qA = psi4 - self.home[1]
+        qB = th1 - self.home[0] + qA
+        q = np.angle(np.exp(1j * np.stack([q0, qA, qB], axis=-1)))
+        if np.any(singular_mask(self.loop, th1)):
+            raise SingularityError("the foot target needs a flat (singular) loop: theta1 = 0 or 180 deg")
+        res = np.linalg.norm(self.fk(q) - flat, axis=-1)
+        shape = tgt.shape[:-1]
+        return IKResult(q=q.reshape(shape + (3,)), theta1=th1.reshape(shape), residual=res.reshape(shape))
+
+    def workspace(self, n: int, limits: np.ndarray | None = None, seed: int = 0) -> np.ndarray:
+        """n foot points from motor angles sampled uniformly in limits ((3, 2) array, radians)."""
+        if limits is None:
+            limits = self.default_limits()
+        rng = np.random.default_rng(seed)
+        q = rng.uniform(limits[:, 0], limits[:, 1], size=(n, 3))
+        ok = ~singular_mask(self.loop, self.theta1(q))
+        return self.fk(q[ok])
+
+    def default_limits(self) -> np.ndarray:
+        """Motor ranges before the mesh contact sweep: +-35 deg hip, the loop within (5, 175) deg
+        of theta1 around home, motor A +-90 deg."""
+        th1 = self.home[0]
+        lo_t, hi_t = np.radians(5.0), np.pi - np.radians(5.0)
+        if th1 > np.pi:
+            lo_t, hi_t = lo_t + np.pi, hi_t + np.pi
+        d_lo, d_hi = lo_t - th1, hi_t - th1
+        return np.array([[-0.6, 0.6], [-np.pi / 2, np.pi / 2], [d_lo - np.pi / 2, d_hi + np.pi / 2]])
