@@ -240,3 +240,68 @@ class CoaxialLimb:
             lo_t, hi_t = lo_t + np.pi, hi_t + np.pi
         d_lo, d_hi = lo_t - th1, hi_t - th1
         return np.array([[-0.6, 0.6], [-np.pi / 2, np.pi / 2], [d_lo - np.pi / 2, d_hi + np.pi / 2]])
+
+
+# ---- body frames for meshes and simulator models --------------------------------------------
+LINKS = ("link1", "link2", "link3", "link4")
+
+
+def _Rx_T(angle: float, length: float) -> np.ndarray:
+    """Tx(length) Rx(angle): where a link's distal joint sits in its proximal DH frame."""
+    return dh_transform(0.0, length, angle)
+
+
+def limb_frames(limb: CoaxialLimb, q=(0.0, 0.0, 0.0)) -> dict[str, np.ndarray]:
+    """4x4 poses, in the hip-mount frame (origin on the hip axis, body axes), of every body and
+    joint of one (left) limb at motor angles q.
+
+    Bodies (URDF convention: each body's origin lies on the axis of the joint to its parent,
+    with z along that axis):
+      hip    the hip link, rotated by q0 about x;             parent: base, joint "hip" (axis x)
+      link4  DH frame 0, origin at loop joint 1, z = z0;      parent: hip,  joint "motor_a"
+      link1  frame 0 Rz(theta1), same axis;                   parent: hip,  joint "motor_b"
+      link2  frame 1 Rz(theta2), origin on z1 (loop joint 2); parent: link1, joint "j2"
+      link3  DH frame 3, origin on z3 (loop joint 4);         parent: link4, joint "j4"
+    Joint frames (origin on the axis, z along it): hip, motor_a, motor_b, j2, j3 (the loop cut,
+    between link2 and link3), j4; and "foot" (the foot point, axes of link2).
+    """
+    q = np.asarray(q, dtype=float)
+    sol = limb.loop_solution(q)
+    th = sol.theta
+    a, al = limb._a, limb._alpha
+    c0, s0 = np.cos(q[0]), np.sin(q[0])
+    hip = np.eye(4)
+    hip[1:3, 1:3] = [[c0, -s0], [s0, c0]]
+    base_L = np.eye(4)
+    base_L[:3, :3] = R_L
+    base_L[:3, 3] = [0.0, limb.design.hip_offset, 0.0]
+    f0 = hip @ base_L @ dh_transform(limb.home[1] + q[1], 0.0, 0.0)
+    T = [dh_transform(th[i], a[i], al[i]) for i in range(4)]
+    f1 = f0 @ T[0]
+    f2 = f1 @ T[1]
+    f3 = f2 @ T[2]
+    link1 = f0 @ dh_transform(th[0], 0.0, 0.0)
+    link2 = f1 @ dh_transform(th[1], 0.0, 0.0)
+    foot = f2 @ dh_transform(0.0, limb.design.foot_ext, 0.0)
+    return {
+        "hip": hip, "link4": f0, "link1": link1, "link2": link2, "link3": f3,
+        "joint:hip": hip, "joint:motor_a": f0, "joint:motor_b": link1, "joint:j2": f1,
+        "joint:j3": f2, "joint:j4": f3, "foot": foot,
+    }
+
+
+def link_axes(limb: CoaxialLimb, q=(0.0, 0.0, 0.0)) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """For each loop link, its two joint axes in the link's own body frame:
+    (p_first, z_first, p_second, z_second), points in metres, unit directions.
+
+    The pair is (proximal, distal) in loop order: link1 (j1, j2), link2 (j2, j3), link3 (j3, j4),
+    link4 (j4, j1). Constant for a rigid link; q only picks the pose used to express them.
+    """
+    fr = limb_frames(limb, q)
+    joints = {"link1": ("motor_b", "j2"), "link2": ("j2", "j3"), "link3": ("j3", "j4"), "link4": ("j4", "motor_a")}
+    out = {}
+    for link, (ja, jb) in joints.items():
+        inv = np.linalg.inv(fr[link])
+        A, B = inv @ fr[f"joint:{ja}"], inv @ fr[f"joint:{jb}"]
+        out[link] = (A[:3, 3], A[:3, 2], B[:3, 3], B[:3, 2])
+    return out
