@@ -60,12 +60,16 @@ class LoopDesign:
             _check_twist("beta", self.beta)
             if abs(self.alpha - self.beta) < 1e-9:
                 raise DesignError(
-                    f"alpha = beta = {_deg(self.alpha):g} deg is degenerate: a Bennett loop needs alpha != beta"
+                    f"alpha = beta = {_deg(self.alpha):g} deg is invalid (degenerate): a bennett loop needs "
+                    "alpha != beta, both in (0, 180) deg"
                 )
             ra, rb = self.a / math.sin(self.alpha), self.b / math.sin(self.beta)
             if abs(ra - rb) > _RATIO_RTOL * max(ra, rb):
                 raise DesignError(
-                    f"a/sin(alpha) = {ra:.6g} m != b/sin(beta) = {rb:.6g} m: a Bennett loop needs equal ratios"
+                    f"a = {self.a:g} m, b = {self.b:g} m, alpha = {_deg(self.alpha):g} deg, beta = "
+                    f"{_deg(self.beta):g} deg is an inconsistent Bennett quadruple: a/sin(alpha) = {ra:.6g} m != "
+                    f"b/sin(beta) = {rb:.6g} m; the ratios must agree to {_RATIO_RTOL:g} (give three of the four "
+                    "to derive the fourth)"
                 )
             if self.branch != 0:
                 raise DesignError(
@@ -75,7 +79,10 @@ class LoopDesign:
             _check_length("a", self.a)
             _check_length("b", self.b)
             if self.alpha != 0.0 or self.beta != 0.0:
-                raise DesignError("alpha and beta must be 0 deg for a planar loop (all joint axes parallel)")
+                raise DesignError(
+                    f"alpha = {_deg(self.alpha):g} deg, beta = {_deg(self.beta):g} deg is invalid for a planar "
+                    "loop: both twists must be 0 deg (all joint axes parallel)"
+                )
             if self.branch == 0 and abs(self.a - self.b) < 1e-12:
                 raise DesignError(
                     f"a = b = {self.a:g} m is invalid for the planar crossed branch (antiparallelogram): "
@@ -83,17 +90,21 @@ class LoopDesign:
                 )
         else:  # spherical
             if self.a != 0.0 or self.b != 0.0:
-                raise DesignError("a and b must be 0 m for a spherical loop (all joint axes through one point)")
+                raise DesignError(
+                    f"a = {self.a:g} m, b = {self.b:g} m is invalid for a spherical loop: both lengths must be "
+                    "0 m (all joint axes through one point)"
+                )
             _check_twist("alpha", self.alpha)
             _check_twist("beta", self.beta)
             if abs(self.alpha - self.beta) < 1e-9:
                 raise DesignError(
-                    f"alpha = beta = {_deg(self.alpha):g} deg is degenerate: a spherical loop needs alpha != beta"
+                    f"alpha = beta = {_deg(self.alpha):g} deg is invalid (degenerate): a spherical loop needs "
+                    "alpha != beta, both in (0, 180) deg"
                 )
             if self.branch == 1 and abs(self.alpha + self.beta - math.pi) < 1e-9:
                 raise DesignError(
-                    "branch = 1 is degenerate for alpha + beta = 180 deg: the parallel spherical branch "
-                    "does not move; use branch 0"
+                    f"branch = 1 is invalid for alpha + beta = {_deg(self.alpha + self.beta):g} deg: the parallel "
+                    "spherical branch does not move there; use branch 0, or alpha + beta != 180 deg"
                 )
 
     @property
@@ -133,8 +144,9 @@ class LoopDesign:
             if v is not None and not (math.isfinite(v) and 0.0 < v < 180.0):
                 raise DesignError(f"{name} = {v:g} deg is invalid: a twist angle must lie in (0, 180) deg")
         if type == "planar":
-            if alpha_deg not in (None, 0.0) or beta_deg not in (None, 0.0):
-                raise DesignError("alpha and beta must be 0 deg (or left out) for a planar loop")
+            for name, v in (("alpha", alpha_deg), ("beta", beta_deg)):
+                if v not in (None, 0.0):
+                    raise DesignError(f"{name} = {v:g} deg is invalid for a planar loop: it must be 0 deg or left out")
             br = 1 if branch is None else branch
             a_ = default_length if a is None else a
             b_ = a_ if b is None else b
@@ -142,8 +154,9 @@ class LoopDesign:
                 br = 1
             return cls("planar", a_, b_, 0.0, 0.0, br)
         if type == "spherical":
-            if a not in (None, 0.0) or b not in (None, 0.0):
-                raise DesignError("a and b must be 0 m (or left out) for a spherical loop")
+            for name, v in (("a", a), ("b", b)):
+                if v not in (None, 0.0):
+                    raise DesignError(f"{name} = {v:g} m is invalid for a spherical loop: it must be 0 m or left out")
             al = default_alpha_deg if alpha_deg is None else alpha_deg
             be = (180.0 - al) if beta_deg is None else beta_deg
             return cls("spherical", 0.0, 0.0, math.radians(al), math.radians(be), 0 if branch is None else branch)
@@ -157,12 +170,18 @@ class LoopDesign:
             elif b is None:
                 b = a * math.sin(math.radians(beta_deg)) / math.sin(math.radians(alpha_deg))
             else:
-                s = (a / b) * math.sin(math.radians(beta_deg if alpha_deg is None else alpha_deg))
+                # a / sin(alpha) = b / sin(beta): sin(alpha) = (a / b) sin(beta), sin(beta) = (b / a) sin(alpha)
+                if alpha_deg is None:
+                    s = (a / b) * math.sin(math.radians(beta_deg))
+                else:
+                    s = (b / a) * math.sin(math.radians(alpha_deg))
                 if not (0.0 < s <= 1.0):
                     missing = "alpha" if alpha_deg is None else "beta"
+                    given_twist = "beta" if missing == "alpha" else "alpha"
+                    given_val = beta_deg if missing == "alpha" else alpha_deg
                     raise DesignError(
-                        f"{missing} cannot be derived: sin({missing}) = {s:.6g} must lie in (0, 1] "
-                        f"for a = {a:g} m, b = {b:g} m"
+                        f"{missing} cannot be derived from a = {a:g} m, b = {b:g} m, {given_twist} = {given_val:g} deg: "
+                        f"a/sin(alpha) = b/sin(beta) needs sin({missing}) = {s:.6g}, which must lie in (0, 1]"
                     )
                 x = math.degrees(math.asin(s))
                 # Of the two solutions (x, 180 - x) take the one that makes alpha + beta = 180 when
