@@ -1,0 +1,70 @@
+"""The traverse course: block lengths, slope rate, plateau heights, the rough surface."""
+
+import numpy as np
+import pytest
+
+from linkforge.bench.course import Block, CourseSpec, build_course
+from linkforge.bench.errors import BenchError
+
+
+def test_paper_blocks_lengths_and_names():
+    spec = CourseSpec()
+    assert [b.kind for b in spec.blocks] == ["flat", "flat", "slope", "rough_slope"]
+    assert [b.length for b in spec.blocks] == [6.0] * 4
+    assert spec.length == 24.0
+    np.testing.assert_allclose(spec.edges, [0, 6, 12, 18, 24])
+    assert spec.block_names == ["flat_1", "flat_2", "slope", "rough_slope"]
+    np.testing.assert_array_equal(spec.block_of([-0.5, 0.0, 5.99, 6.0, 17.9, 18.1, 24.0]), [-1, 0, 0, 1, 2, 3, 4])
+
+
+def test_slope_rate_and_plateaus():
+    spec = CourseSpec()
+    slope, rough = spec.blocks[2], spec.blocks[3]
+    assert slope.plateau_length == pytest.approx(2.0)  # the paper's "plateau of 2 meters"
+    assert slope.height == pytest.approx(0.5)
+    assert rough.height == pytest.approx(0.625)  # "a higher plateau at 0.625 meters"
+    x = np.linspace(12.0, 24.0, 1201)
+    h = spec.profile(x)
+    assert h[(x >= 14.0) & (x <= 16.0)] == pytest.approx(0.5)
+    assert h[(x >= 20.5) & (x <= 21.5)] == pytest.approx(0.625)
+    # the ramps rise and fall at the rate 0.25 and nowhere is steeper
+    grad = np.gradient(h, x)
+    up = (x > 12.1) & (x < 13.9)
+    down = (x > 16.1) & (x < 17.9)
+    assert grad[up] == pytest.approx(0.25)
+    assert grad[down] == pytest.approx(-0.25)
+    assert np.abs(grad).max() <= 0.25 + 1e-9
+    assert spec.profile(np.array([0.0, 3.0, 11.99, 24.0])) == pytest.approx(0.0)
+
+
+def test_heightfield_matches_the_profile_and_is_uniform_across_except_noise():
+    spec = CourseSpec()
+    m = build_course(spec)
+    assert m.heights.shape == (len(m.x), len(m.y))
+    assert m.x[0] == pytest.approx(-spec.run_up) and m.x[-1] == pytest.approx(spec.length + spec.run_out)
+    assert m.y[0] == pytest.approx(-spec.width / 2) and m.y[-1] == pytest.approx(spec.width / 2)
+    smooth = m.x < 18.0 - 1e-9
+    # smooth blocks: every row across the course is the same height, equal to the profile
+    np.testing.assert_allclose(m.heights[smooth], np.repeat(spec.profile(m.x[smooth])[:, None], len(m.y), 1))
+    rough = (m.x > 18.0 + 1e-9) & (m.x < 24.0 - 1e-9)
+    dev = m.heights[rough] - spec.profile(m.x[rough])[:, None]
+    assert np.abs(dev).max() <= spec.noise + 1e-9
+    assert dev.std() > spec.noise / 5  # the surface is uneven
+    plateau = (m.x >= 20.5) & (m.x <= 21.5)
+    assert m.heights[plateau].mean() == pytest.approx(0.625, abs=0.01)
+    assert m.height_at(15.0, 0.3) == pytest.approx(0.5)
+
+
+def test_seed_changes_only_the_rough_block():
+    a = build_course(CourseSpec(seed=1)).heights
+    b = build_course(CourseSpec(seed=1)).heights
+    c = build_course(CourseSpec(seed=2)).heights
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+@pytest.mark.parametrize("kw", [dict(kind="stairs"), dict(kind="slope", rate=0.25, height=1.0),
+                                dict(kind="slope", rate=0.0, height=0.5), dict(kind="flat", length=0.0)])
+def test_bad_blocks_refused(kw):
+    with pytest.raises(BenchError):
+        Block(**kw)
