@@ -81,15 +81,39 @@ def cli():
     """
 
 
+class _Number(click.ParamType):
+    """A float (or int) option whose parse error names the parameter, the value and the valid range."""
+
+    name = "number"
+
+    def __init__(self, param: str, valid: str, integer: bool = False):
+        self.param, self.valid, self.integer = param, valid, integer
+        self.name = "integer" if integer else "number"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return int(value) if self.integer else float(value)
+        try:
+            return int(value) if self.integer else float(value)
+        except (TypeError, ValueError):
+            kind = "an integer" if self.integer else "a number"
+            self.fail(f"{self.param} = {value!r} is not {kind}: it must be {self.valid}", param, ctx)
+
+
+LENGTH = "a length in metres > 0"
+TWIST = "an angle in degrees in (0, 180)"
+
+
 def _design_options(fn):
     opts = [
         click.option("--type", "type_", type=click.Choice(["bennett", "planar", "spherical"]),
                      default=None, help="Loop type (default: the preset's)."),
-        click.option("--a", type=float, default=None, help="Length a of links 1 and 3, metres."),
-        click.option("--b", type=float, default=None, help="Length b of links 2 and 4, metres."),
-        click.option("--alpha", type=float, default=None, help="Twist alpha of links 1 and 3, degrees."),
-        click.option("--beta", type=float, default=None, help="Twist beta of links 2 and 4, degrees."),
-        click.option("--branch", type=int, default=None,
+        click.option("--a", type=_Number("a", LENGTH), default=None, help="Length a of links 1 and 3, metres."),
+        click.option("--b", type=_Number("b", LENGTH), default=None, help="Length b of links 2 and 4, metres."),
+        click.option("--alpha", type=_Number("alpha", TWIST), default=None,
+                     help="Twist alpha of links 1 and 3, degrees."),
+        click.option("--beta", type=_Number("beta", TWIST), default=None, help="Twist beta of links 2 and 4, degrees."),
+        click.option("--branch", type=_Number("branch", "0 (crossed) or 1 (parallel)", integer=True), default=None,
                      help="Assembly branch: 0 crossed (Bennett, antiparallelogram), 1 parallel (parallelogram)."),
         click.option("--preset", type=click.Choice(["paper", "paper-planar", "paper-spherical"]),
                      default="paper", show_default=True, help="Where unspecified values come from."),
@@ -108,7 +132,8 @@ def _make_design(type_, a, b, alpha, beta, branch, preset, wheel=False):
 
 @cli.command()
 @_design_options
-@click.option("--input-angle", type=float, required=True, help="theta1 of the DH loop, degrees.")
+@click.option("--input-angle", type=_Number("input-angle", "an angle in degrees in (0, 180) or (180, 360)"),
+              required=True, help="theta1 of the DH loop, degrees.")
 @click.option("--json", "as_json", is_flag=True, help="Print exactly one JSON document.")
 def solve(type_, a, b, alpha, beta, branch, preset, input_angle, as_json):
     """Solve the 4R loop exactly for one input angle.
@@ -121,7 +146,9 @@ def solve(type_, a, b, alpha, beta, branch, preset, input_angle, as_json):
     from linkforge.kinematics.loop import dh_rows, solve_loop
 
     if not math.isfinite(input_angle):
-        raise LinkforgeError(f"input-angle = {input_angle!r} is invalid: it must be a finite number of degrees")
+        raise LinkforgeError(
+            f"input-angle = {input_angle!r} deg is invalid: it must be a finite angle in (0, 180) or (180, 360) deg"
+        )
     d = _make_design(type_, a, b, alpha, beta, branch, preset)
     loop = d.loop
     sol = solve_loop(loop, math.radians(input_angle))
@@ -148,6 +175,55 @@ def solve(type_, a, b, alpha, beta, branch, preset, input_angle, as_json):
         click.echo(f"{i:>5} {row['a']:>10.4f} {math.degrees(row['alpha']):>12.4f} {math.degrees(row['theta']):>12.4f}")
     click.echo(f"foot (DH frame 0, m): [{', '.join(f'{v:.5f}' for v in doc['foot'])}]")
     click.echo(f"closure residual: {doc['closure_residual']:.2e}")
+
+
+@cli.command()
+@_design_options
+@click.option("--foot", nargs=3, type=_Number("foot", "three coordinates X Y Z in metres"), required=True,
+              help="Foot point X Y Z in the hip frame (x forward, y left, z up; origin on the hip axis), metres.")
+@click.option("--branch-ik", type=_Number("branch-ik", "an integer >= 0", integer=True), default=None,
+              help="Which solution: the k-th in ascending theta1 (default: the one nearest the home pose).")
+@click.option("--json", "as_json", is_flag=True, help="Print exactly one JSON document.")
+def ik(type_, a, b, alpha, beta, branch, preset, foot, branch_ik, as_json):
+    """Motor angles (hip, motor A, motor B) that put the foot of a left limb at a point.
+
+    The point is in the hip frame with the hip motor at zero; the foot must be below the hip axis.
+
+    \b
+    Example:
+      linkforge ik --type planar --foot 0.03 0.045 -0.25 --json
+    """
+    from linkforge.kinematics.limb import CoaxialLimb
+
+    for name, v in zip("XYZ", foot, strict=True):
+        if not math.isfinite(v):
+            raise LinkforgeError(f"foot {name} = {v!r} m is invalid: it must be a finite coordinate in metres")
+    if branch_ik is not None and branch_ik < 0:
+        raise LinkforgeError(f"branch-ik = {branch_ik} is invalid: it must be an integer >= 0")
+    d = _make_design(type_, a, b, alpha, beta, branch, preset)
+    limb = CoaxialLimb(d.limb)
+    res = limb.ik([float(v) for v in foot], branch=branch_ik)
+    q = [float(v) for v in res.q]
+    loop = d.loop
+    doc = {
+        "type": loop.type,
+        "params": {"a": loop.a, "b": loop.b, "alpha_deg": math.degrees(loop.alpha),
+                   "beta_deg": math.degrees(loop.beta)},
+        "branch": loop.branch,
+        "foot": [float(v) for v in foot],
+        "q": q,
+        "q_deg": [math.degrees(v) for v in q],
+        "theta1": float(res.theta1),
+        "residual": float(res.residual),
+    }
+    if as_json:
+        click.echo(json.dumps(doc))
+        return
+    click.echo(f"{loop.type} limb, loop branch {loop.branch}; foot [{', '.join(f'{v:.4f}' for v in foot)}] m")
+    for name, v in zip(("hip (q0)", "motor A (qA)", "motor B (qB)"), q, strict=True):
+        click.echo(f"{name:>14}: {math.degrees(v):10.4f} deg")
+    click.echo(f"{'theta1':>14}: {math.degrees(doc['theta1']):10.4f} deg")
+    click.echo(f"{'|fk(q) - foot|':>14}: {doc['residual']:.2e} m")
 
 
 @cli.command()

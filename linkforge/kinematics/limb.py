@@ -188,7 +188,7 @@ class CoaxialLimb:
                 k = branch
             else:
                 raise UnreachableError(
-                    f"branch = {branch} is invalid for target {flat[n].round(4).tolist()} m: "
+                    f"ik branch = {branch} is invalid for foot = {flat[n].round(4).tolist()} m: "
                     f"it has {roots.size} solution(s), choose 0..{roots.size - 1}"
                 )
             th1[n] = roots[k]
@@ -206,8 +206,9 @@ class CoaxialLimb:
         if np.any(bad):
             n = int(np.nonzero(bad)[0][0])
             raise UnreachableError(
-                f"foot target = {flat[n].round(4).tolist()} m is unreachable: the limb reaches "
-                f"{np.sqrt(D2.min()):.3f} to {np.sqrt(D2.max()):.3f} m from the hip axis origin"
+                f"foot = {flat[n].round(4).tolist()} m (|foot| = {np.sqrt(goal[n]):.4g} m) is unreachable: "
+                f"the foot reaches |foot| in [{np.sqrt(D2.min()):.3f}, {np.sqrt(D2.max()):.3f}] m from the hip "
+                "origin, below the hip axis"
             )
         Fx = np.sqrt(rem)
         psi4 = np.arctan2(Fy, Fx) - np.arctan2(fl[:, 1], fl[:, 0])
@@ -217,7 +218,11 @@ class CoaxialLimb:
         qB = th1 - self.home[0] + qA
         q = np.angle(np.exp(1j * np.stack([q0, qA, qB], axis=-1)))
         if np.any(singular_mask(self.loop, th1)):
-            raise SingularityError("the foot target needs a flat (singular) loop: theta1 = 0 or 180 deg")
+            n = int(np.nonzero(singular_mask(self.loop, th1))[0][0])
+            raise SingularityError(
+                f"foot = {flat[n].round(4).tolist()} m is singular: it needs the flat loop theta1 = "
+                f"{np.degrees(th1[n]):.4g} deg; theta1 must lie in (0, 180) or (180, 360) deg"
+            )
         res = np.linalg.norm(self.fk(q) - flat, axis=-1)
         shape = tgt.shape[:-1]
         return IKResult(q=q.reshape(shape + (3,)), theta1=th1.reshape(shape), residual=res.reshape(shape))
