@@ -1,0 +1,70 @@
+"""The resumable stage runner: skip when up to date, rerun when inputs or outputs change."""
+
+import json
+
+import pytest
+
+from linkforge.bench.errors import StudyError
+from linkforge.bench.stages import Stage, hash_outputs, run_stages, stamp_path
+
+
+def _pipeline(root, cfg, calls):
+    def make_a():
+        calls.append("a")
+        (root / "a").mkdir(exist_ok=True)
+        (root / "a" / "x.txt").write_text(f"a {cfg['a']}\n")
+
+    def make_b():
+        calls.append("b")
+        (root / "b.txt").write_text((root / "a" / "x.txt").read_text() + f"b {cfg['b']}\n")
+
+    return [Stage("a", lambda: {"a": cfg["a"]}, ["a"], make_a),
+            Stage("b", lambda: {"b": cfg["b"], "up": hash_outputs(root, ["a"])}, ["b.txt"], make_b)]
+
+
+def test_skip_rerun_and_propagate(tmp_path):
+    cfg, calls = {"a": 1, "b": 1}, []
+    st = [s["status"] for s in run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))]
+    assert st == ["ran", "ran"] and calls == ["a", "b"]
+    st = [s["status"] for s in run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))]
+    assert st == ["skipped", "skipped"] and calls == ["a", "b"]
+    cfg["b"] = 2  # only b's inputs change
+    st = [s["status"] for s in run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))]
+    assert st == ["skipped", "ran"]
+    cfg["a"] = 2  # a changes, and b depends on a's outputs
+    st = [s["status"] for s in run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))]
+    assert st == ["ran", "ran"]
+    assert (tmp_path / "b.txt").read_text() == "a 2\nb 2\n"
+
+
+def test_changed_or_missing_output_reruns(tmp_path):
+    cfg, calls = {"a": 1, "b": 1}, []
+    run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))
+    (tmp_path / "b.txt").write_text("edited by hand\n")
+    st = [s["status"] for s in run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))]
+    assert st == ["skipped", "ran"]
+    (tmp_path / "a" / "x.txt").unlink()
+    st = [s["status"] for s in run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))]
+    assert st == ["ran", "skipped"]  # a reproduces the same file, so b's inputs are unchanged
+
+
+def test_interrupted_stage_resumes(tmp_path):
+    cfg, calls = {"a": 1, "b": 1}, []
+    stages = _pipeline(tmp_path, cfg, calls)
+
+    def crash():
+        raise KeyboardInterrupt
+
+    broken = [stages[0], Stage("b", stages[1].inputs, ["b.txt"], crash)]
+    with pytest.raises(KeyboardInterrupt):
+        run_stages(tmp_path, broken)
+    assert stamp_path(tmp_path, "a").exists() and not stamp_path(tmp_path, "b").exists()
+    st = [s["status"] for s in run_stages(tmp_path, _pipeline(tmp_path, cfg, calls))]
+    assert st == ["skipped", "ran"]
+    stamp = json.loads(stamp_path(tmp_path, "b").read_text())
+    assert set(stamp["files"]) == {"b.txt"}
+
+
+def test_stage_must_write_its_outputs(tmp_path):
+    with pytest.raises(StudyError, match="without writing"):
+        run_stages(tmp_path, [Stage("lazy", lambda: {}, ["nothing.txt"], lambda: None)])
