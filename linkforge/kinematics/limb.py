@@ -69,6 +69,35 @@ class CoaxialLimb:
         f, df, _ = self._local(t)
         return t, f, df
 
+    @cached_property
+    def _ik_grid(self):
+        """The grid plus the exact extrema of D^2(theta1) = |foot - hip origin|^2, so that two roots
+        between neighbouring grid points (a target near the reach limits) are bracketed too."""
+        t, f, df = self._grid
+        t, f, df = np.r_[t, t[0] + 2 * np.pi], np.r_[f, f[:1]], np.r_[df, df[:1]]  # periodic: close the turn
+        w = self.design.hip_offset
+
+        def d2(f):
+            return (w + f[..., 2]) ** 2 + f[..., 0] ** 2 + f[..., 1] ** 2
+
+        def dd2(f, df):
+            return 2 * ((w + f[..., 2]) * df[..., 2] + f[..., 0] * df[..., 0] + f[..., 1] * df[..., 1])
+
+        g = dd2(f, df)
+        i = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
+        lo, hi, glo = t[i], t[i + 1], g[i]
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            fm, dfm, _ = self._local(mid)
+            same = np.sign(dd2(fm, dfm)) == np.sign(glo)
+            lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+        te = 0.5 * (lo + hi)
+        fe, _, _ = self._local(te)
+        order = np.argsort(np.r_[t, te], kind="stable")
+        tt = np.r_[t, te][order]
+        ff = np.r_[f, fe][order]
+        return tt, ff, d2(ff)
+
     def radial(self, theta1):
         """Distance of the foot from the co-axial axis, and the foot's offset along it."""
         f, _, _ = self._local(theta1)
@@ -161,68 +190,71 @@ class CoaxialLimb:
         return singular_mask(self.loop, self.theta1(q)) | (np.abs(det) / scale < tol)
 
     def ik(self, target, branch: int | None = None) -> IKResult:
-        """Motor angles that put the foot at target (..., 3), hip frame as in fk, foot below the hip.
+        """Motor angles that put the foot at target (..., 3), hip frame as in fk.
 
-        branch: None picks the loop input angle nearest the home pose; k picks the k-th solution
-        in ascending theta1 in (0, 2 pi). Raises UnreachableError when any target cannot be reached.
+        The loop input angle theta1 fixes the foot's distance from the hip origin; each theta1 that
+        gives the target's distance and can also match its forward coordinate is a solution (the
+        foot then lies below the co-axial axis in the limb base frame, and the hip angle q0 turns
+        it onto the target). branch: None picks the solution nearest the home pose; k picks the
+        k-th solution in ascending theta1 in (0, 2 pi). Raises UnreachableError when a target has
+        no solution (or no k-th one) and SingularityError when it needs a flat loop.
         """
         tgt = np.asarray(target, dtype=float)
         flat = tgt.reshape(-1, 3)
-        t, f, df = self._grid
+        t, f, D2 = self._ik_grid
         w = self.design.hip_offset
-        D2 = (w + f[:, 2]) ** 2 + f[:, 0] ** 2 + f[:, 1] ** 2
-        dD2 = 2 * (w + f[:, 2]) * df[:, 2] + 2 * f[:, 0] * df[:, 0] + 2 * f[:, 1] * df[:, 1]
         goal = np.sum(flat**2, axis=1)
         g = D2[None, :] - goal[:, None]
         cross = (np.sign(g[:, :-1]) != np.sign(g[:, 1:])) & ~singular_mask(self.loop, t[:-1])[None, :]
+        # Every bracketed root of D^2(theta1) = |target|^2, linearly interpolated, then Newton.
+        rows, cols = np.nonzero(cross)
+        th = t[cols] - g[rows, cols] * (t[cols + 1] - t[cols]) / (g[rows, cols + 1] - g[rows, cols])
+        for _ in range(8):
+            fl, dfl, _ = self._local(th)
+            D2n = (w + fl[:, 2]) ** 2 + fl[:, 0] ** 2 + fl[:, 1] ** 2
+            dD2n = 2 * (w + fl[:, 2]) * dfl[:, 2] + 2 * fl[:, 0] * dfl[:, 0] + 2 * fl[:, 1] * dfl[:, 1]
+            th = th - (D2n - goal[rows]) / np.where(np.abs(dD2n) > 1e-12, dD2n, np.inf)
+        fl, _, _ = self._local(th)
+        D2n = (w + fl[:, 2]) ** 2 + fl[:, 0] ** 2 + fl[:, 1] ** 2
+        rem = fl[:, 0] ** 2 + fl[:, 1] ** 2 - flat[rows, 0] ** 2
+        scale = (self.loop.a + self.loop.b + self.design.foot_ext + w) ** 2
+        ok = np.isfinite(th) & (np.abs(D2n - goal[rows]) < 1e-12 * scale) & (rem > -1e-12 * scale)
         th1 = np.full(len(flat), np.nan)
         for n in range(len(flat)):
-            idx = np.nonzero(cross[n])[0]
-            if idx.size == 0:
-                continue
-            # Linear interpolation between grid points, then Newton on the exact D^2.
-            roots = t[idx] - g[n, idx] * (t[idx + 1] - t[idx]) / (g[n, idx + 1] - g[n, idx])
+            cand = np.sort(np.mod(th[(rows == n) & ok], 2 * np.pi))
+            if cand.size > 1:  # two brackets can converge onto one root
+                cand = cand[np.r_[True, np.diff(cand) > 1e-9]]
+            if cand.size == 0:
+                raise UnreachableError(
+                    f"foot = {flat[n].round(4).tolist()} m (|foot| = {np.sqrt(goal[n]):.4g} m) is unreachable: "
+                    f"the foot reaches |foot| in [{np.sqrt(D2.min()):.3f}, {np.sqrt(D2.max()):.3f}] m from the "
+                    f"hip origin, and at most {np.sqrt((f[:, 0] ** 2 + f[:, 1] ** 2).max()):.3f} m along x"
+                )
             if branch is None:
-                k = int(np.argmin(np.abs(np.angle(np.exp(1j * (roots - self.home[0]))))))
-            elif 0 <= branch < roots.size:
+                k = int(np.argmin(np.abs(np.angle(np.exp(1j * (cand - self.home[0]))))))
+            elif 0 <= branch < cand.size:
                 k = branch
             else:
                 raise UnreachableError(
                     f"ik branch = {branch} is invalid for foot = {flat[n].round(4).tolist()} m: "
-                    f"it has {roots.size} solution(s), choose 0..{roots.size - 1}"
+                    f"it has {cand.size} solution(s), choose 0..{cand.size - 1}"
                 )
-            th1[n] = roots[k]
-        for _ in range(8):
-            fl, dfl, _ = self._local(th1)
-            D2n = (w + fl[:, 2]) ** 2 + fl[:, 0] ** 2 + fl[:, 1] ** 2
-            dD2n = 2 * (w + fl[:, 2]) * dfl[:, 2] + 2 * fl[:, 0] * dfl[:, 0] + 2 * fl[:, 1] * dfl[:, 1]
-            th1 = th1 - (D2n - goal) / np.where(np.abs(dD2n) > 1e-12, dD2n, np.inf)
-        del dD2
-        fl, _, _ = self._local(th1)
-        r2 = fl[:, 0] ** 2 + fl[:, 1] ** 2
-        Fy = -flat[:, 0]
-        rem = r2 - Fy**2
-        bad = ~np.isfinite(th1) | (rem < 0)
-        if np.any(bad):
-            n = int(np.nonzero(bad)[0][0])
-            raise UnreachableError(
-                f"foot = {flat[n].round(4).tolist()} m (|foot| = {np.sqrt(goal[n]):.4g} m) is unreachable: "
-                f"the foot reaches |foot| in [{np.sqrt(D2.min()):.3f}, {np.sqrt(D2.max()):.3f}] m from the hip "
-                "origin, below the hip axis"
-            )
-        Fx = np.sqrt(rem)
-        psi4 = np.arctan2(Fy, Fx) - np.arctan2(fl[:, 1], fl[:, 0])
-        yH, zH = w + fl[:, 2], -Fx
-        q0 = np.arctan2(flat[:, 2], flat[:, 1]) - np.arctan2(zH, yH)
-        qA = psi4 - self.home[1]
-        qB = th1 - self.home[0] + qA
-        q = np.angle(np.exp(1j * np.stack([q0, qA, qB], axis=-1)))
+            th1[n] = cand[k]
         if np.any(singular_mask(self.loop, th1)):
             n = int(np.nonzero(singular_mask(self.loop, th1))[0][0])
             raise SingularityError(
                 f"foot = {flat[n].round(4).tolist()} m is singular: it needs the flat loop theta1 = "
                 f"{np.degrees(th1[n]):.4g} deg; theta1 must lie in (0, 180) or (180, 360) deg"
             )
+        fl, _, _ = self._local(th1)
+        Fy = -flat[:, 0]
+        Fx = np.sqrt(np.maximum(fl[:, 0] ** 2 + fl[:, 1] ** 2 - Fy**2, 0.0))
+        psi4 = np.arctan2(Fy, Fx) - np.arctan2(fl[:, 1], fl[:, 0])
+        yH, zH = w + fl[:, 2], -Fx
+        q0 = np.arctan2(flat[:, 2], flat[:, 1]) - np.arctan2(zH, yH)
+        qA = psi4 - self.home[1]
+        qB = th1 - self.home[0] + qA
+        q = np.angle(np.exp(1j * np.stack([q0, qA, qB], axis=-1)))
         res = np.linalg.norm(self.fk(q) - flat, axis=-1)
         shape = tgt.shape[:-1]
         return IKResult(q=q.reshape(shape + (3,)), theta1=th1.reshape(shape), residual=res.reshape(shape))
