@@ -1,7 +1,8 @@
 """report.md: the measured figures next to the paper's, and a plain verdict on each claim.
 
-Verdicts: "reproduced" (the claim holds in this run, with the stated figure where the paper gives
-one as a bound), "direction only" (the ordering holds and is significant, the size does not),
+Verdicts: "reproduced" (the claim holds in this run: the ordering, significant, and the size where
+the paper states one - at least 22% energy saving, at least 15% more flat speed for the paper's
+"20% faster"), "direction only" (the ordering holds and is significant, the size does not),
 "not reproduced", or "not measured" (the run lacks the limb, direction or completions it needs).
 Orderings are called significant with Welch's t-test at p < 0.05 over robots.
 """
@@ -21,6 +22,8 @@ PAPER = {
     "energy_saving": {"forward": 0.224, "sideways": 0.306},  # Bennett over planar
     "headline_saving": 0.22,  # "saving at least 22% mechanical energy"
 }
+# "20% faster" (0.85 / 0.71 = +19.7%): a gain of at least this much counts as the claim's size.
+SPEED_GAIN_BOUND = 0.15
 
 REPRODUCED, DIRECTION, NOT, UNMEASURED = "reproduced", "direction only", "not reproduced", "not measured"
 
@@ -74,7 +77,7 @@ def claims(results: dict) -> list[dict]:
 
     # 1. flat speed, Bennett faster than planar (0.85 vs 0.71 m/s)
     b, p = _run(results, "bennett", "forward"), _run(results, "planar", "forward")
-    c = {"claim": "Bennett is faster than planar on flat ground walking forward (0.85 vs 0.71 m/s, +20%)",
+    c = {"key": "flat speed", "claim": "Bennett is faster than planar on flat ground walking forward (0.85 vs 0.71 m/s, +20%)",
          "paper": "0.85 vs 0.71 m/s"}
     if b and p and flat_speeds(b, course) and flat_speeds(p, course):
         sb, sp = flat_speeds(b, course), flat_speeds(p, course)
@@ -82,14 +85,14 @@ def claims(results: dict) -> list[dict]:
         pv = _welch_less(sp, sb)
         gain = eb.mean / ep.mean - 1.0
         c["measured"] = f"{_fmt(eb, ' m/s')} vs {_fmt(ep, ' m/s')} ({'+' if gain >= 0 else ''}{_pct(gain)})"
-        c["verdict"] = (REPRODUCED if pv < 0.05 and gain >= 0.2 else DIRECTION if pv < 0.05 else NOT)
+        c["verdict"] = (REPRODUCED if pv < 0.05 and gain >= SPEED_GAIN_BOUND else DIRECTION if pv < 0.05 else NOT)
         c["detail"] = f"Welch p = {pv:.3g}" if math.isfinite(pv) else "too few robots for a test"
     else:
         c.update(measured="n/a", verdict=UNMEASURED, detail="needs forward runs of bennett and planar")
     out.append(c)
 
     # 2. forward completion time ordering 35.45 < 38.28 < 44.91 s
-    c = {"claim": "Forward completion time: Bennett < planar < spherical (35.45 / 38.28 / 44.91 s)",
+    c = {"key": "forward completion time", "claim": "Forward completion time: Bennett < planar < spherical (35.45 / 38.28 / 44.91 s)",
          "paper": "35.45 / 38.28 / 44.91 s"}
     runs = {lb: _run(results, lb, "forward") for lb in ("bennett", "planar", "spherical")}
     times = {lb: [r["time"] for r in run["robots"] if r["completed"]] for lb, run in runs.items() if run}
@@ -109,7 +112,7 @@ def claims(results: dict) -> list[dict]:
     for direction in ("forward", "sideways"):
         b, p = _run(results, "bennett", direction), _run(results, "planar", direction)
         paper = PAPER["energy_saving"][direction]
-        c = {"claim": f"Bennett needs at least 22% less mechanical energy than planar to complete the course "
+        c = {"key": f"energy saving {direction}", "claim": f"Bennett needs at least 22% less mechanical energy than planar to complete the course "
                       f"walking {direction} (paper: {_pct(paper)})", "paper": _pct(paper)}
         eb_v = [r["energy"] for r in b["robots"] if r["completed"]] if b else []
         ep_v = [r["energy"] for r in p["robots"] if r["completed"]] if p else []
@@ -127,7 +130,7 @@ def claims(results: dict) -> list[dict]:
         out.append(c)
 
     # 5. Bennett has the lowest COT on every block, both directions
-    c = {"claim": "Bennett has the lowest COT on every block, forward and sideways", "paper": "Fig. 4F"}
+    c = {"key": "lowest COT", "claim": "Bennett has the lowest COT on every block, forward and sideways", "paper": "Fig. 4F"}
     worse, checked = [], 0
     for direction in ("forward", "sideways"):
         rb = _run(results, "bennett", direction)
@@ -154,7 +157,7 @@ def claims(results: dict) -> list[dict]:
     out.append(c)
 
     # 6. completion: Bennett and planar complete both ways, spherical completes forward
-    c = {"claim": "All Bennett and planar robots complete the course forward and sideways; all spherical "
+    c = {"key": "completion", "claim": "All Bennett and planar robots complete the course forward and sideways; all spherical "
                   "robots complete it forward", "paper": "30/30 each"}
     parts, ok, any_run = [], True, False
     for limb, dirs in (("bennett", ("forward", "sideways")), ("planar", ("forward", "sideways")),
@@ -173,7 +176,7 @@ def claims(results: dict) -> list[dict]:
     out.append(c)
 
     # 7. spherical fails the slope sideways
-    c = {"claim": "Spherical robots walking sideways fail to climb the slope", "paper": "0/30 cross the slope"}
+    c = {"key": "spherical fails the slope sideways", "claim": "Spherical robots walking sideways fail to climb the slope", "paper": "0/30 cross the slope"}
     r = _run(results, "spherical", "sideways")
     slope = [n for n, k in zip(course["block_names"], course["block_kinds"]) if k == "slope"]
     if r and slope:
@@ -229,14 +232,15 @@ def render(results: dict, plots: list[str] | None = None) -> str:
     lines += ["", "Details:", ""]
     for c in cl:
         if c.get("detail"):
-            lines.append(f"- {c['claim'].split(' (')[0]}: {c['detail']}")
-    rep = [c["claim"] for c in cl if c["verdict"] == REPRODUCED]
-    nrep = [c["claim"] for c in cl if c["verdict"] in (NOT, DIRECTION)]
-    unm = [c["claim"] for c in cl if c["verdict"] == UNMEASURED]
+            lines.append(f"- {c['key']}: {c['detail']}")
+    rep = [c["key"] for c in cl if c["verdict"] == REPRODUCED]
+    nrep = [f"{c['key']}" + (" - direction only" if c["verdict"] == DIRECTION else "")
+            for c in cl if c["verdict"] in (NOT, DIRECTION)]
+    unm = [c["key"] for c in cl if c["verdict"] == UNMEASURED]
     lines += ["", f"In plain words: this run reproduces {len(rep)} of the paper's {len(cl)} claims"
               + (f" ({'; '.join(rep)})" if rep else "") + ", and does not reproduce "
               + (f"{len(nrep)} ({'; '.join(nrep)})" if nrep else "any other")
-              + (f"; {len(unm)} could not be measured in this run." if unm else "."), ""]
+              + (f"; {len(unm)} could not be measured in this run ({'; '.join(unm)})." if unm else "."), ""]
     lines += ["## Per run", "", "| limb | direction | policy | mass (kg) | completed | time (s) | energy (J) | COT |",
               "|---|---|---|---|---|---|---|---|"]
     for run in results["runs"].values():

@@ -1,0 +1,180 @@
+"""`linkforge bench traverse`: each limb's policy on the paper's course, forward and sideways,
+measured, aggregated, plotted and reported; every output written into one directory atomically.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import logging
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import asdict
+from pathlib import Path
+
+from linkforge.bench.course import CourseSpec, build_course
+from linkforge.bench.errors import BenchError
+from linkforge.bench.records import CSV_FIELDS, DIRECTIONS, csv_rows, measure_run
+
+log = logging.getLogger(__name__)
+
+LIMBS = ("bennett", "planar", "spherical")
+SHIPPED_POLICIES = Path(__file__).resolve().parents[2] / "examples" / "policies"
+
+
+def parse_limbs(text: str | list[str] | tuple[str, ...], allowed=LIMBS + ("bennett-wheel",)) -> list[str]:
+    items = [t.strip() for t in (text.split(",") if isinstance(text, str) else text) if t.strip()]
+    if not items:
+        raise BenchError(f"limbs = {text!r} is empty: name one or more of {', '.join(LIMBS)}")
+    for t in items:
+        if t not in allowed:
+            raise BenchError(f"limb = {t!r} is unknown: choose from {', '.join(allowed)}")
+    if len(set(items)) != len(items):
+        raise BenchError(f"limbs = {text!r} names a limb twice")
+    return items
+
+
+def parse_directions(text: str) -> list[str]:
+    if text == "both":
+        return list(DIRECTIONS)
+    if text in DIRECTIONS:
+        return [text]
+    raise BenchError(f"direction = {text!r} is unknown: choose forward, sideways or both")
+
+
+def parse_policy_args(items) -> dict[str, Path]:
+    """`LIMB=PATH` strings -> {limb: path}."""
+    out = {}
+    for it in items or ():
+        if "=" not in it:
+            raise BenchError(f"policy = {it!r} is invalid: write LIMB=PATH, for example bennett=runs/b/model.pt")
+        limb, path = it.split("=", 1)
+        limb = limb.strip()
+        if limb in out:
+            raise BenchError(f"policy for limb {limb!r} is given twice")
+        out[limb] = Path(path.strip())
+    return out
+
+
+def shipped_policy(limb: str) -> Path:
+    """The policy shipped in examples/policies/<limb>/ (the RL issue's flat-terrain policies)."""
+    d = SHIPPED_POLICIES / limb
+    if not d.exists():
+        raise BenchError(f"no shipped policy for limb {limb!r} (looked in {d}): pass --policy {limb}=PATH")
+    return d
+
+
+def resolve_policies(limbs: list[str], given: dict[str, Path]) -> dict[str, Path]:
+    extra = set(given) - set(limbs)
+    if extra:
+        raise BenchError(f"policy given for limb {sorted(extra)[0]!r}, which is not in --limbs {','.join(limbs)}")
+    out = {}
+    for limb in limbs:
+        p = given.get(limb) or shipped_policy(limb)
+        if not Path(p).exists():
+            raise BenchError(f"policy for {limb} = {str(p)!r} does not exist")
+        out[limb] = Path(p)
+    return out
+
+
+def course_doc(spec: CourseSpec) -> dict:
+    return {
+        "blocks": [asdict(b) for b in spec.blocks],
+        "block_names": spec.block_names,
+        "block_kinds": [b.kind for b in spec.blocks],
+        "edges": [float(e) for e in spec.edges],
+        "width": spec.width,
+        "run_up": spec.run_up,
+        "run_out": spec.run_out,
+        "horizontal_scale": spec.horizontal_scale,
+        "noise": spec.noise,
+        "seed": spec.seed,
+    }
+
+
+def write_outputs(results: dict, tmp: Path) -> list[str]:
+    """results.json, results.csv, the plots and report.md into tmp; returns the file names."""
+    from linkforge.bench.plots import write_plots
+    from linkforge.bench.report import render
+
+    (tmp / "results.json").write_text(json.dumps(results, indent=1) + "\n")
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n")
+    w.writeheader()
+    w.writerows(csv_rows(results))
+    (tmp / "results.csv").write_text(buf.getvalue())
+    plots = [p.name for p in write_plots(results, tmp)]
+    (tmp / "report.md").write_text(render(results, plots))
+    return ["results.json", "results.csv", *plots, "report.md"]
+
+
+def run_traverse(
+    limbs=LIMBS,
+    policies: dict[str, Path] | None = None,
+    robots: int = 30,
+    directions=("forward", "sideways"),
+    seed: int = 0,
+    out: Path = Path("bench/traverse"),
+    time_limit: float = 60.0,
+    command_speed: float = 1.0,
+    spec: CourseSpec | None = None,
+    force: bool = False,
+    device: str = "cpu",
+    command_line: str = "",
+    progress: Callable[[str], None] | None = None,
+) -> dict:
+    """Run the benchmark and write its outputs into `out`; returns the results document."""
+    from linkforge.bench.rollout import run_course
+    from linkforge.export.writer import atomic_output_dir
+
+    say = progress or log.info
+    limbs = parse_limbs(limbs) if not isinstance(limbs, list) else parse_limbs(limbs)
+    if not (isinstance(robots, int) and robots >= 1):
+        raise BenchError(f"robots = {robots!r} is invalid: it must be an integer >= 1")
+    if not (time_limit > 0):
+        raise BenchError(f"time-limit = {time_limit!r} s is invalid: it must be > 0 s")
+    if not (0 < command_speed <= 2.0):
+        raise BenchError(f"command speed = {command_speed!r} m/s is invalid: it must lie in (0, 2] m/s")
+    for d in directions:
+        parse_directions(d)
+    pol = resolve_policies(limbs, dict(policies or {}))
+    out = Path(out)
+    if out.exists() and not force:
+        raise BenchError(f"out = {str(out)!r} already exists: pass --force to replace it")
+    spec = spec or CourseSpec(seed=seed)
+    t0 = time.time()
+    runs = {}
+    for limb in limbs:
+        for d in directions:
+            say(f"{limb} {d}: {robots} robots, up to {time_limit:g} s")
+            raw = run_course(pol[limb], limb=limb, spec=spec, direction=d, robots=robots, seed=seed,
+                             time_limit=time_limit, command_speed=command_speed, device=device)
+            run = measure_run(limb=limb, direction=d, policy=str(pol[limb]), mass=raw["mass"], dt=raw["dt"],
+                              edges=spec.edges, block_names=spec.block_names, pos=raw["pos"],
+                              energy_steps=raw["energy_steps"], terminated=raw["terminated"],
+                              start_xy=raw["start_xy"])
+            run["wall_s"] = raw.get("wall_s")
+            s = run["summary"]
+            say(f"{limb} {d}: {s['completed']}/{s['robots']} completed")
+            runs[f"{limb}/{d}"] = run
+    from linkforge import __version__
+
+    results = {
+        "course": course_doc(spec),
+        "meta": {"command_speed": command_speed, "robots": robots, "time_limit": time_limit, "seed": seed,
+                 "directions": list(directions), "limbs": limbs, "command": command_line or "run_traverse()",
+                 "linkforge_version": __version__, "wall_time_s": time.time() - t0,
+                 "machine": f"{platform.machine()} {platform.system()}, {_cpus()} CPU cores, device {device}"},
+        "runs": runs,
+    }
+    with atomic_output_dir(out, force=force) as tmp:
+        write_outputs(results, tmp)
+    return results
+
+
+def _cpus() -> int:
+    import os
+
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
