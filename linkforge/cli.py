@@ -246,8 +246,11 @@ def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collisi
       linkforge build --type planar --formats stl,mjcf --out build/planar
     """
     from linkforge.build import build as run_build
+    from linkforge.export.writer import OutputExistsError
 
     d = _make_design(type_, a, b, alpha, beta, branch, preset, wheel)
+    if out.exists() and not force:  # refuse before any meshing, as the writer would after it
+        raise OutputExistsError(f"out = {str(out.absolute())!r} already exists: pass --force to replace it")
     written = run_build(d, out, formats=formats, force=force, collision=collision, cache_dir=cache_dir,
                         progress=lambda m: click.echo(f"  {m}", err=True))
     click.echo(f"wrote {len(written)} files to {out}/ ({d.name}):")
