@@ -1,0 +1,56 @@
+"""The body frame the four limbs snap onto, printed as two trays (front and rear) bolted at x = 0.
+Base frame: x forward, y left, z up; hips at (+-length/2, +-width/2, 0)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from linkforge.design.params import RobotDesign
+from linkforge.mesh import solids as S
+from linkforge.mesh.settings import PartSettings
+
+WALL = 0.003  # m
+HIP_CLEARANCE = 0.008  # m, from the hip point back to the body's front (rear) wall
+HIP_MODULE_HALF = np.array([0.02325, 0.01425, 0.017])  # m, XM430 (46.5 x 28.5 x 34 mm) lying along x
+
+
+def hip_points(design: RobotDesign) -> dict[str, np.ndarray]:
+    L, W = design.body.length, design.body.width
+    return {"FL": np.array([L / 2, W / 2, 0.0]), "FR": np.array([L / 2, -W / 2, 0.0]),
+            "RL": np.array([-L / 2, W / 2, 0.0]), "RR": np.array([-L / 2, -W / 2, 0.0])}
+
+
+def hip_module_centres(design: RobotDesign) -> dict[str, np.ndarray]:
+    """Where each hip servo sits inside the frame, its horn on the hip axis at the front (rear) wall."""
+    out = {}
+    for k, p in hip_points(design).items():
+        sx, sy = np.sign(p[0]), np.sign(p[1])
+        out[k] = p - np.array([sx * (HIP_CLEARANCE + HIP_MODULE_HALF[0]), sy * HIP_MODULE_HALF[1], 0.0])
+    return out
+
+
+def build_body(design: RobotDesign, st: PartSettings):
+    """(front tray, rear tray) solids in the base frame."""
+    L, W, H = design.body.length, design.body.width, design.body.height
+    xe = L / 2 - HIP_CLEARANCE
+    out = []
+    for sx in (1.0, -1.0):
+        x0, x1 = (0.0005, xe) if sx > 0 else (-xe, -0.0005)
+        outer = S.box(((x1 - x0) / 2, W / 2, H / 2), _t(((x0 + x1) / 2, 0.0, 0.0)))
+        # open-topped tray: hollow out everything but the floor and the walls
+        inner = S.box(((x1 - x0) / 2 - WALL, W / 2 - WALL, H / 2), _t(((x0 + x1) / 2, 0.0, WALL)))
+        cuts = [inner]
+        for sy in (1.0, -1.0):
+            p = np.array([sx * L / 2, sy * W / 2, 0.0])
+            cuts.append(S.cylinder(p, np.array([1.0, 0.0, 0.0]), 0.0075, -0.02, 0.02, st.segments))  # horn passage
+            for z in (-H / 4, H / 4):  # bolts joining the two trays through the split walls
+                cuts.append(S.cylinder(np.array([0.0, sy * (W / 2 - 0.012), z]), np.array([1.0, 0.0, 0.0]),
+                                       0.0017, -0.01, 0.01, 16))
+        out.append(S.difference(outer, cuts))
+    return tuple(out)
+
+
+def _t(p) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = p
+    return T

@@ -1,0 +1,111 @@
+"""Printability: refusals of impossible designs (before anything is meshed or written) and the
+checks every part passes (manifold, watertight, positive volume, minimum wall)."""
+
+from __future__ import annotations
+
+import math
+
+import manifold3d as mf
+import trimesh
+
+from linkforge.design.hardware import MATERIALS
+from linkforge.design.params import RobotDesign
+from linkforge.mesh.errors import MeshError, UnprintableError
+from linkforge.mesh.settings import PartSettings
+
+
+def _mm(v: float) -> str:
+    return f"{v * 1000:.3g} mm"
+
+
+def link_lengths(design: RobotDesign, st: PartSettings) -> dict[str, float]:
+    """Centre-to-centre length of each distinct link (arc chord for a spherical loop)."""
+    lp = design.loop
+    if lp.type != "spherical":
+        return {"a": lp.a, "b": lp.b}
+    out = {}
+    for name, tw in (("alpha", lp.alpha), ("beta", lp.beta)):
+        ang = min(tw, math.pi - tw)
+        out[f"arc({name})"] = 2 * st.sphere_radius * math.sin(ang / 2)
+    return out
+
+
+def check_design(design: RobotDesign, st: PartSettings) -> None:
+    """Refuse a design that cannot be printed, with a one-line message naming the parameter."""
+    T = design.link_thickness
+    wall = MATERIALS[design.material].min_wall
+    for name, L in link_lengths(design, st).items():
+        if T > L:
+            raise UnprintableError(
+                f"link_thickness = {_mm(T)} is greater than the link length {name} = {_mm(L)}: "
+                f"choose link_thickness < {_mm(L)}")
+        if L < st.boss_diameter:
+            raise UnprintableError(
+                f"link length {name} = {_mm(L)} is shorter than boss_diameter = {_mm(st.boss_diameter)}: "
+                f"the two joint bosses of the link would overlap")
+    b = st.bearing_spec
+    need = b.outer + 2 * st.seat_clearance + 2 * wall
+    if need > st.boss_diameter:
+        raise UnprintableError(
+            f"bearing = {b.name} ({_mm(b.outer)} outer) is larger than its boss: boss_diameter = "
+            f"{_mm(st.boss_diameter)} needs >= {_mm(need)} (bearing + 2 x {_mm(wall)} {design.material} wall)")
+    if b.width + wall > T:
+        raise UnprintableError(
+            f"bearing = {b.name} ({_mm(b.width)} wide) is deeper than its boss: link_thickness = {_mm(T)} "
+            f"needs >= {_mm(b.width + wall)} (bearing + {_mm(wall)} floor)")
+    shaft = st.bolt_spec.shoulder_diameter
+    if abs(shaft - b.bore) > 1e-6:
+        raise UnprintableError(
+            f"bolt = {st.bolt_spec.name} ({_mm(shaft)} shoulder) does not fit bearing = {b.name} "
+            f"({_mm(b.bore)} bore): choose a matching pair")
+    if design.link_width < shaft + 2 * st.bore_clearance + 2 * wall:
+        raise UnprintableError(
+            f"link_width = {_mm(design.link_width)} leaves less than the {_mm(wall)} minimum wall around "
+            f"the {_mm(shaft)} bolt bore")
+    if design.link_width < 2 * wall or T < wall:
+        raise UnprintableError(f"link_thickness = {_mm(T)} is below the {_mm(wall)} minimum wall of {design.material}")
+
+
+def feature_walls(design: RobotDesign, st: PartSettings) -> dict[str, float]:
+    """The thinnest designed walls of the parts, by feature (checked against the material)."""
+    b = st.bearing_spec
+    bore = st.bolt_spec.shoulder_diameter / 2 + st.bore_clearance
+    seat = b.outer / 2 + st.seat_clearance
+    from linkforge.mesh.body import WALL
+    from linkforge.mesh.hip import CLUTCH_HALF_THICKNESS, RING_RADII, RING_WIDTH
+
+    walls = {
+        "link bar thickness": design.link_thickness,
+        "link bar width": design.link_width,
+        "boss wall around the bearing": st.boss_diameter / 2 - seat,
+        "boss floor under the bearing": design.link_thickness - b.width,
+        "bearing shoulder around the bolt bore": seat - bore,
+        "body frame wall": WALL,
+        "hip clutch disc": 2 * CLUTCH_HALF_THICKNESS,
+        "hip module ring": min(RING_WIDTH, RING_RADII[1] - RING_RADII[0]),
+    }
+    if not design.limb.wheel:
+        walls["toe around the cap seat"] = st.toe_radius - st.cap_seat_radius
+    return walls
+
+
+def check_walls(design: RobotDesign, st: PartSettings) -> None:
+    wall = MATERIALS[design.material].min_wall
+    for name, v in feature_walls(design, st).items():
+        if v < wall - 1e-12:
+            raise UnprintableError(f"{name} = {_mm(v)} is thinner than the {_mm(wall)} minimum wall of {design.material}")
+
+
+def check_part(name: str, solid: mf.Manifold, mesh: trimesh.Trimesh) -> None:
+    """Manifold status, watertightness, winding and positive volume of one part."""
+    status = solid.status()
+    if status != mf.Error.NoError:
+        raise MeshError(f"part {name} is not a valid manifold: manifold3d status {status.name}")
+    if solid.is_empty() or len(mesh.faces) == 0:
+        raise MeshError(f"part {name} is empty")
+    if not mesh.is_watertight:
+        raise MeshError(f"part {name} is not watertight")
+    if not mesh.is_winding_consistent:
+        raise MeshError(f"part {name} has inconsistent face winding")
+    if not mesh.volume > 0:
+        raise MeshError(f"part {name} has volume {mesh.volume:.3g} m^3: it must be positive (outward normals)")

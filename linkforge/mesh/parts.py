@@ -1,0 +1,284 @@
+"""build_parts: every printable part of one robot, and what the simulators need from them
+(mass properties, visuals, collision shapes, joint limits), from the design alone."""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import manifold3d as mf
+import numpy as np
+import trimesh
+
+from linkforge.design.hardware import MATERIALS, MODULE_MASSES, MOTORS
+from linkforge.design.params import RobotDesign
+from linkforge.errors import DesignError
+from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames, link_axes
+from linkforge.mesh import massprops as MP
+from linkforge.mesh import primitives as P
+from linkforge.mesh import solids as S
+from linkforge.mesh.body import HIP_MODULE_HALF, build_body, hip_module_centres, hip_points
+from linkforge.mesh.bom import LIMBS, bill_of_hardware, material_row
+from linkforge.mesh.checks import check_design, check_part, check_walls, feature_walls
+from linkforge.mesh.contact import CONTACT_VOLUME, contact_range, first_contact, intersection_volume
+from linkforge.mesh.errors import InterferenceError
+from linkforge.mesh.hip import build_hip
+from linkforge.mesh.hulls import HullCache, HullSettings
+from linkforge.mesh.links import LinkSolid, build_links
+from linkforge.mesh.settings import PartSettings
+from linkforge.mesh.types import CollisionShape, MassProps, Part
+from linkforge.mesh.wheel import TYRE, build_hub, wheel_pose
+
+log = logging.getLogger(__name__)
+
+COLLISION_MODES = ("primitives", "hulls", "mesh")
+SIDES = {"FL": "L", "FR": "R", "RL": "L", "RR": "R"}
+
+
+@dataclass
+class Parts:
+    design: RobotDesign
+    parts: dict[str, Part]  # every printable part of one robot (right parts mirrored), body frames
+    bodies: dict[str, MassProps]  # base, hip, link1..link4 (+ wheel) of one LEFT limb
+    visuals: dict[str, list[trimesh.Trimesh]]
+    collisions: dict[str, list[CollisionShape]]
+    joint_limits: dict[str, tuple[float, float]]
+    settings: PartSettings = field(default_factory=PartSettings)
+    collision: str = "primitives"
+    frames: dict[str, np.ndarray] = field(default_factory=dict)  # extra poses: "wheel" in link2's frame
+    hardware: list = field(default_factory=list)  # BomRow list
+    contact: dict = field(default_factory=dict)  # what stops the loop at each end of its range
+    notes: dict = field(default_factory=dict)
+    hull_cache: HullCache | None = None
+
+    def total_mass(self) -> float:
+        limb = sum(self.bodies[k].mass for k in self.bodies if k != "base")
+        return float(self.bodies["base"].mass + len(LIMBS) * limb)
+
+    def mass_summary(self) -> dict:
+        return {
+            "bodies": {k: v.to_dict() for k, v in self.bodies.items()},
+            "limbs": list(LIMBS),
+            "total_mass": self.total_mass(),
+            "reference_total_mass": MODULE_MASSES["total"],
+            "material": material_row(self.design),
+            "printed_mass": {k: float(v.mesh.volume * MATERIALS[v.material].density) for k, v in self.parts.items()},
+            "hardware": [r.to_dict() for r in self.hardware],
+            "joint_limits": {k: [float(a), float(b)] for k, (a, b) in self.joint_limits.items()},
+            "contact": self.contact,
+            "collision": self.collision,
+            "notes": self.notes,
+        }
+
+
+def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: str = "primitives",
+                settings: PartSettings | None = None, hull_settings: HullSettings | None = None) -> Parts:
+    """Mesh, check and measure every part of the robot; refuse an unprintable design first."""
+    if collision not in COLLISION_MODES:
+        raise DesignError(f"collision = {collision!r} is unknown: choose one of {', '.join(COLLISION_MODES)}")
+    st = settings or PartSettings()
+    check_design(design, st)
+    check_walls(design, st)
+    limb = CoaxialLimb(design.limb)
+    axes = link_axes(limb)
+    home = limb_frames(limb)
+    links = build_links(design, axes, st, home)
+
+    inner_y = _inner_stack_y(links, home)
+    hip_solid, (mod_c, mod_half) = build_hip(design, st, inner_y)
+    front, rear = build_body(design, st)
+    solids: dict[str, mf.Manifold] = {k: links[k].solid for k in LINKS}
+    solids["hip"] = hip_solid
+    hub = None
+    if design.limb.wheel:
+        hub, hub_r = build_hub(design, st)
+        solids["wheel"] = hub
+
+    meshes = {k: S.to_trimesh(v) for k, v in solids.items()}
+    body_meshes = {"body_front": S.to_trimesh(front), "body_rear": S.to_trimesh(rear)}
+    for k in solids:
+        check_part(k, solids[k], meshes[k])
+    check_part("body_front", front, body_meshes["body_front"])
+    check_part("body_rear", rear, body_meshes["body_rear"])
+
+    frames = {}
+    if design.limb.wheel:
+        frames["wheel"] = wheel_pose(design, st)
+    _check_home(design, limb, solids, home, front, rear, frames)
+    t_lo, t_hi, stops = contact_range(limb, {k: solids[k] for k in LINKS})
+    lim = limb.default_limits()
+    th_home = limb.home[0]
+    joint_limits = {
+        "hip": (float(lim[0, 0]), float(lim[0, 1])),
+        "motor_a": (float(lim[1, 0]), float(lim[1, 1])),
+        "motor_b": (float(t_lo - th_home + lim[1, 0]), float(t_hi - th_home + lim[1, 1])),
+        "theta1": (float(t_lo), float(t_hi)),
+    }
+
+    rho = MATERIALS[design.material].density
+    bodies, notes = _mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half)
+    visuals = _visuals(design, st, meshes, body_meshes, mod_c, mod_half)
+    cache = HullCache(cache_dir, hull_settings) if collision == "hulls" else None
+    collisions = _collisions(design, st, collision, links, meshes, body_meshes, mod_c, mod_half, cache)
+
+    parts: dict[str, Part] = {}
+    for limb_name in LIMBS:
+        side = SIDES[limb_name]
+        for k, m in meshes.items():
+            body = k
+            name = f"{limb_name}_{'wheel_hub' if k == 'wheel' else k}"
+            mesh = m if side == "L" or k == "wheel" else S.mirror_z(m)
+            parts[name] = Part(name, mesh, body, side, design.material, limb_name)
+    for k, m in body_meshes.items():
+        parts[k] = Part(k, m, "base", None, design.material, None)
+    return Parts(design, parts, bodies, visuals, collisions, joint_limits, st, collision, frames,
+                 bill_of_hardware(design, st), stops, notes, cache)
+
+
+def _inner_stack_y(links: dict[str, LinkSolid], home: dict) -> float:
+    """Innermost y (hip frame) of the bosses and pulleys stacked at loop joint 1."""
+    ys = []
+    for k in ("link1", "link4"):
+        T = home[k]
+        for e in links[k].ends:
+            if e.joint != "j1":
+                continue
+            for s in e.span:
+                p = T[:3, :3] @ (e.centre + s * e.axis) + T[:3, 3]
+                ys.append(p[1])
+    return float(min(ys))
+
+
+def _check_home(design, limb, solids, home, front, rear, frames) -> None:
+    placed = {k: S.place(solids[k], home[k]) for k in (*LINKS, "hip")}
+    if "wheel" in solids:
+        placed["wheel"] = S.place(solids["wheel"], home["link2"] @ frames["wheel"])
+    c = first_contact(placed, [(p, q) for i, p in enumerate(placed) for q in list(placed)[i + 1:]
+                               if not ("wheel" in (p, q) and "link2" in (p, q))])
+    if c is not None:
+        raise InterferenceError(
+            f"parts {c[0]} and {c[1]} intersect at the home pose ({c[2] * 1e9:.3g} mm^3): "
+            f"increase the link lengths, hip_offset or sphere radius, or reduce link_thickness")
+    # limbs against the body frame, in the base frame
+    for limb_name, hp in hip_points(design).items():
+        if SIDES[limb_name] != "L":
+            continue
+        T = np.eye(4)
+        T[:3, 3] = hp
+        for k, m in placed.items():
+            for nm, tray in (("body_front", front), ("body_rear", rear)):
+                v = intersection_volume(S.place(m, T), tray)
+                if v > CONTACT_VOLUME:
+                    raise InterferenceError(
+                        f"part {limb_name}_{k} intersects {nm} at the home pose ({v * 1e9:.3g} mm^3): "
+                        f"increase hip_offset or the body length")
+
+
+def _hardware_of_link(design, st, link: LinkSolid) -> list[MassProps]:
+    b, bolt = st.bearing_spec, st.bolt_spec
+    out = []
+    for i, e in enumerate(link.ends):
+        lo, hi = e.span
+        # the seat is at the end of the span the boss was built towards (see links._boss)
+        seat_c = e.centre + (hi - b.width / 2) * e.axis if abs(hi) >= abs(lo) else e.centre + (lo + b.width / 2) * e.axis
+        out.append(MP.cylinder(b.mass, b.outer / 2, b.width, seat_c, e.axis, inner=b.bore / 2))
+        if i == 1:  # each link carries the shoulder bolt of its second joint
+            out.append(MP.cylinder(bolt.mass, bolt.shoulder_diameter / 2, 0.025, e.centre + 0.5 * (lo + hi) * e.axis,
+                                   e.axis))
+    return out
+
+
+def _mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half):
+    bodies = {}
+    for k in LINKS:
+        bodies[k] = MP.combine([MP.from_mesh(meshes[k], rho), *_hardware_of_link(design, st, links[k])])
+    T = np.eye(4)
+    T[:3, 3] = mod_c
+    bodies["hip"] = MP.combine([MP.from_mesh(meshes["hip"], rho), MP.box(MODULE_MASSES["coaxial_module"], mod_half, T)])
+    # base: the repository body mass (frame with electronics) split into the printed trays and an
+    # electronics block filling the rest, plus the four hip servo modules fixed in the frame
+    printed = [MP.from_mesh(m, rho) for m in body_meshes.values()]
+    m_printed = sum(p.mass for p in printed)
+    m_body = design.body.mass
+    items = list(printed)
+    notes = {"base_mass": f"repository body mass {m_body:g} kg (frame with electronics): printed trays "
+                          f"{m_printed:.3f} kg from the mesh, electronics block {max(m_body - m_printed, 0):.3f} kg; "
+                          f"plus 4 hip modules x {MODULE_MASSES['hip_module']:g} kg"}
+    if m_body > m_printed:
+        L, W, H = design.body.length, design.body.width, design.body.height
+        items.append(MP.box(m_body - m_printed, (0.3 * L, 0.3 * W, 0.25 * H)))
+    else:
+        log.warning("printed body frame %.3f kg exceeds the body mass %.3f kg; using the printed mass", m_printed, m_body)
+    for c in hip_module_centres(design).values():
+        Tm = np.eye(4)
+        Tm[:3, 3] = c
+        items.append(MP.box(MODULE_MASSES["hip_module"], HIP_MODULE_HALF, Tm))
+    bodies["base"] = MP.combine(items)
+    if design.limb.wheel:
+        r = design.limb.wheel_radius
+        wm = MOTORS[design.limb.wheel_motor]
+        zm = -(st.wheel_width / 2 + 0.002 + min(wm.size) / 2)
+        Tw = np.eye(4)
+        Tw[:3, 3] = [0.0, 0.0, zm]
+        bodies["wheel"] = MP.combine([
+            MP.cylinder(MODULE_MASSES["wheel"], r, st.wheel_width, np.zeros(3), np.array([0.0, 0.0, 1.0])),
+            MP.box(wm.mass, np.array([wm.size[1], wm.size[2], wm.size[0]]) / 2, Tw),
+        ])
+        notes["wheel_mass"] = (f"wheel {MODULE_MASSES['wheel']:g} kg (repository, hub and tyre) plus the "
+                               f"{wm.name} wheel servo {wm.mass:g} kg on the wheel body")
+    return bodies, notes
+
+
+def _module_box_mesh(c, half) -> trimesh.Trimesh:
+    T = np.eye(4)
+    T[:3, 3] = c
+    return trimesh.creation.box(extents=2 * np.asarray(half), transform=T)
+
+
+def _visuals(design, st, meshes, body_meshes, mod_c, mod_half):
+    vis = {k: [meshes[k]] for k in LINKS}
+    vis["hip"] = [meshes["hip"], _module_box_mesh(mod_c, mod_half)]
+    vis["base"] = list(body_meshes.values()) + [_module_box_mesh(c, HIP_MODULE_HALF)
+                                                for c in hip_module_centres(design).values()]
+    if design.limb.wheel:
+        r = design.limb.wheel_radius
+        tyre = trimesh.creation.annulus(r_min=r - TYRE, r_max=r, height=st.wheel_width, sections=64)
+        vis["wheel"] = [meshes["wheel"], tyre]
+    return vis
+
+
+def _collisions(design, st, mode, links, meshes, body_meshes, mod_c, mod_half, cache):
+    names = [*LINKS, "hip"] + (["wheel"] if design.limb.wheel else [])
+    out: dict[str, list[CollisionShape]] = {}
+    if mode == "mesh":
+        for k in names:
+            out[k] = [CollisionShape("mesh", np.eye(4), (), meshes[k])]
+        out["base"] = [CollisionShape("mesh", np.eye(4), (), m) for m in body_meshes.values()]
+        return out
+    if mode == "hulls":
+        for k in names:
+            out[k] = [CollisionShape("mesh", np.eye(4), (), h) for h in cache.hulls(meshes[k])]
+        out["base"] = [CollisionShape("mesh", np.eye(4), (), h) for m in body_meshes.values() for h in cache.hulls(m)]
+        return out
+    r = 0.5 * max(design.link_width, design.link_thickness)
+    for k in LINKS:
+        shapes = [P.capsule(a, b, r) for a, b in links[k].segments]
+        if k == "link2" and links[k].foot is not None and not design.limb.wheel:
+            shapes.append(P.sphere(links[k].foot, st.toe_radius))
+        out[k] = shapes
+    out["hip"] = [P.oriented_box(meshes["hip"]), P.box(mod_c, mod_half)]
+    L, W, H = design.body.length, design.body.width, design.body.height
+    from linkforge.mesh.body import HIP_CLEARANCE
+
+    out["base"] = [P.box(np.zeros(3), (L / 2 - HIP_CLEARANCE, W / 2, H / 2))]
+    if design.limb.wheel:
+        r_w = design.limb.wheel_radius
+        cyl = trimesh.creation.cylinder(radius=r_w, height=st.wheel_width, sections=32)
+        out["wheel"] = [CollisionShape("mesh", np.eye(4), (), cyl)]
+    return out
+
+
+def _unused():  # pragma: no cover - keeps linters quiet about names used only in type hints
+    return feature_walls, math

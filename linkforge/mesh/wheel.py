@@ -1,0 +1,48 @@
+"""The printed wheel hub of the wheel-leg variant, in the wheel's body frame (origin at the wheel
+centre, z along the wheel axis), and where the wheel sits on link 2."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from linkforge.design.hardware import MOTORS
+from linkforge.design.params import RobotDesign
+from linkforge.mesh import solids as S
+from linkforge.mesh.settings import PartSettings
+
+TYRE = 0.006  # m, rubber tyre thickness (not printed)
+
+
+def wheel_offset(design: RobotDesign, st: PartSettings) -> float:
+    """Wheel centre beyond the flange at the foot, along the foot frame's z: flange, servo, hub."""
+    motor = MOTORS[design.limb.wheel_motor]
+    return design.link_thickness / 2 + min(motor.size) + 0.002 + st.wheel_width / 2
+
+
+def wheel_pose(design: RobotDesign, st: PartSettings) -> np.ndarray:
+    """Pose of the wheel body in link 2's frame: at the foot point, offset along z, link 2's axes."""
+    T = np.eye(4)
+    foot_x = (design.loop.b if design.loop.type != "spherical" else 0.0) + design.limb.foot_ext
+    T[:3, 3] = [foot_x, 0.0, wheel_offset(design, st)]
+    return T
+
+
+def build_hub(design: RobotDesign, st: PartSettings):
+    r = design.limb.wheel_radius - TYRE
+    w = st.wheel_width
+    z = np.array([0.0, 0.0, 1.0])
+    o = np.zeros(3)
+    hub = S.cylinder(o, z, r, -w / 2, w / 2, max(st.segments, 64))
+    cuts = [S.cylinder(o, z, 0.0045, -w, w, st.segments)]
+    for k in range(4):  # servo horn screws
+        a = math.pi / 4 + k * math.pi / 2
+        cuts.append(S.cylinder(o + 0.008 * np.array([math.cos(a), math.sin(a), 0.0]), z, 0.0013, -w, w, 12))
+    rl = 0.5 * (0.013 + r - 0.003)
+    hole = min(0.5 * (r - 0.003 - 0.013), rl * math.sin(math.pi / 6) - 0.002)
+    if hole > 0.0015:
+        for k in range(6):  # lightening holes
+            a = 2 * math.pi * k / 6
+            cuts.append(S.cylinder(o + rl * np.array([math.cos(a), math.sin(a), 0.0]), z, hole, -w, w, 24))
+    return S.difference(hub, cuts), r
