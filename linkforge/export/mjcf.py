@@ -78,6 +78,12 @@ def closure_sites(model: RobotModel) -> dict[str, list[tuple[str, str, np.ndarra
     return out
 
 
+def contact_excludes(model: RobotModel) -> list[tuple[str, str]]:
+    """Body pairs excluded explicitly: each hip against the root. MuJoCo drops parent-child contacts
+    itself, but not when the parent is welded to the world (a fixed base)."""
+    return [(j.parent, j.child) for j in model.joints if j.parent == model.root and j.type != "free"]
+
+
 def _geom(parent: ET.Element, g, cls: str, bits=None) -> None:
     el = ET.SubElement(parent, "geom", name=g.name, type=g.kind)
     el.set("class", cls)
@@ -148,6 +154,11 @@ def robot_xml(model: RobotModel, meshdir: str = "assets") -> ET.Element:
     csites = closure_sites(model)
     _body(wb, model, top, T0, csites)
     wb[0].set("childclass", "linkforge")
+    excl = contact_excludes(model)
+    if excl:
+        contact = ET.SubElement(root, "contact")
+        for a, b in excl:
+            ET.SubElement(contact, "exclude", body1=a, body2=b)
     if model.closures:
         eq = ET.SubElement(root, "equality")
         for c in model.closures:

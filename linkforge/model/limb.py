@@ -178,7 +178,10 @@ def build_limb_pieces(design: RobotDesign, parts, leg: str | None, mirrored: boo
     names = list(LOOP_PARTS) + (["wheel"] if wheel else [])
     left_pose = {p: fr[p] for p in LOOP_PARTS}
     if wheel:
-        left_pose["wheel"] = wheel_frame(limb)
+        # The parts' wheel frame (origin at the wheel centre, z along its axis) in link2's frame;
+        # without one, the lateral-axis frame at the foot.
+        wf = (getattr(parts, "frames", None) or {}).get("wheel")
+        left_pose["wheel"] = fr["link2"] @ np.asarray(wf, dtype=float) if wf is not None else wheel_frame(limb)
     foot_in_link2 = np.linalg.inv(fr["link2"]) @ fr["foot"]
 
     bodies, poses = [], {}

@@ -1,0 +1,309 @@
+"""PyBullet checks of the URDF with its loops closed from the sidecar (linkforge.export.pybullet),
+and the `linkforge sim pybullet DIR` viewer.
+
+Body fixed (useFixedBase) at PyBullet's step (1/240 s):
+  closure_error  max distance between the paired points of every closure's two point constraints
+                 while the motors follow the check trajectory (linkforge.check.trajectory), < 1e-3 m
+  foot_error     max |foot - CoaxialLimb.fk at the simulated motor angles|, < 1 mm
+  dof            movable joints of the leg minus the rank of its closure points' relative Jacobian
+                 at home: 3 per leg (4 with a wheel)
+  passive_drift  max foot displacement over 10 s with gravity off and motors free, from home, < 1 mm
+  hold_creep     foot displacement between 2 s and 10 s holding home under gravity, < 1 mm
+Motors are driven with PyBullet's POSITION_CONTROL (an implicit velocity-level PD, stable for light
+links at this step), force limited to the motor's stall torque from the sidecar.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from linkforge.check.design_io import load_design
+from linkforge.check.registry import CheckError, register_checker, register_viewer, row
+from linkforge.check.trajectory import DURATION, motor_trajectory
+from linkforge.errors import require
+from linkforge.export.pybullet import CLOSURE_SPAN, INSTALL, Loaded, link_pose, load_robot
+from linkforge.export.urdf import rpy_matrix
+from linkforge.kinematics.limb import MIRROR, CoaxialLimb
+
+log = logging.getLogger(__name__)
+
+CLOSURE_BOUND = 1e-3  # m (issue 4)
+FOOT_BOUND = 1e-3  # m
+DRIFT_BOUND = 1e-3  # m
+PASSIVE_TIME = 10.0  # s
+DT = 1.0 / 240.0  # s, PyBullet's default step
+SOLVER_ITERATIONS = 100
+POSITION_GAIN = 0.3  # PyBullet POSITION_CONTROL gains (dimensionless, per step)
+VELOCITY_GAIN = 1.0
+SIM = "pybullet"
+
+
+def _pb():
+    return require("pybullet", INSTALL)
+
+
+def _pose(f: dict) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = rpy_matrix(np.asarray(f["rpy"], dtype=float))
+    T[:3, 3] = f["xyz"]
+    return T
+
+
+class _Robot:
+    """A loaded robot with the sidecar's legs, closures and sites resolved to PyBullet indices."""
+
+    def __init__(self, p, lo: Loaded):
+        self.p, self.lo = p, lo
+        side = lo.sidecar
+        self.legs = {lg["name"]: lg for lg in side.get("legs", [])}
+        self.sites = {s["name"]: s for s in side.get("sites", [])}
+        self.closures = {}
+        for c in side.get("closures", []):
+            pts = []
+            for f in c["frames"]:
+                F = _pose(f)
+                pts.append([(f["link"], F[:3, 3] + s * CLOSURE_SPAN * F[:3, 2]) for s in (-0.5, 0.5)])
+            self.closures.setdefault(c.get("leg"), []).append(list(zip(pts[0], pts[1])))
+        self.acts = {a["joint"]: a for a in side.get("actuators", [])}
+
+    def point(self, link: str, p_local) -> np.ndarray:
+        T = link_pose(self.p, self.lo, link)
+        return T[:3, :3] @ np.asarray(p_local) + T[:3, 3]
+
+    def base(self) -> np.ndarray:
+        return link_pose(self.p, self.lo, next(k for k, v in self.lo.links.items() if v == -1))
+
+    def closure_error(self, leg) -> float:
+        e = 0.0
+        for pairs in self.closures.get(leg, []):
+            for (la, pa), (lb, pb) in pairs:
+                e = max(e, float(np.linalg.norm(self.point(la, pa) - self.point(lb, pb))))
+        return e
+
+    def foot_in_base(self, leg: str) -> np.ndarray:
+        s = self.sites[self.legs[leg]["foot_site"]]
+        w = self.point(s["link"], s["xyz"])
+        B = self.base()
+        return B[:3, :3].T @ (w - B[:3, 3])
+
+    def q(self, names) -> np.ndarray:
+        st = self.p.getJointStates(self.lo.body, [self.lo.joints[n] for n in names], physicsClientId=self.lo.client)
+        return np.array([s[0] for s in st])
+
+    def limits(self, name: str) -> tuple[float, float]:
+        info = self.p.getJointInfo(self.lo.body, self.lo.joints[name], physicsClientId=self.lo.client)
+        return float(info[8]), float(info[9])
+
+    def drive(self, targets: dict) -> None:
+        names = list(targets)
+        idx = [self.lo.joints[n] for n in names]
+        forces = [float(self.acts[n]["torque_limit"]) if n in self.acts else 0.0 for n in names]
+        self.p.setJointMotorControlArray(
+            self.lo.body, idx, self.p.POSITION_CONTROL, targetPositions=[float(targets[n]) for n in names],
+            forces=forces, positionGains=[POSITION_GAIN] * len(idx), velocityGains=[VELOCITY_GAIN] * len(idx),
+            physicsClientId=self.lo.client)
+
+    def free(self) -> None:
+        idx = [i for n, i in self.lo.joints.items()
+               if self.p.getJointInfo(self.lo.body, i, physicsClientId=self.lo.client)[2] != self.p.JOINT_FIXED]
+        self.p.setJointMotorControlArray(self.lo.body, idx, self.p.VELOCITY_CONTROL, forces=[0.0] * len(idx),
+                                         physicsClientId=self.lo.client)
+
+    def leg_dof(self, leg: str) -> tuple[int, int]:
+        """(movable joints of the leg, those minus the rank of its closure constraint Jacobian)."""
+        p, lo = self.p, self.lo
+        movable = [i for i in range(p.getNumJoints(lo.body, physicsClientId=lo.client))
+                   if p.getJointInfo(lo.body, i, physicsClientId=lo.client)[2] != p.JOINT_FIXED]
+        q = [p.getJointState(lo.body, i, physicsClientId=lo.client)[0] for i in movable]
+        zero = [0.0] * len(movable)
+        cols = [k for k, i in enumerate(movable)
+                if p.getJointInfo(lo.body, i, physicsClientId=lo.client)[1].decode().startswith(f"{leg}_")]
+        rows = []
+        from linkforge.export.pybullet import _in_com
+
+        for pairs in self.closures.get(leg, []):
+            for (la, pa), (lb, pb) in pairs:
+                Js = []
+                for link, pt in ((la, pa), (lb, pb)):
+                    idx = lo.links[link]
+                    lin, _ = p.calculateJacobian(lo.body, idx, _in_com(p, lo.body, idx, lo.client, pt), q, zero, zero,
+                                                 physicsClientId=lo.client)
+                    Js.append(np.asarray(lin))
+                rows.append(Js[0] - Js[1])
+        if not rows:
+            return len(cols), len(cols)
+        J = np.vstack(rows)[:, cols]
+        s = np.linalg.svd(J, compute_uv=False)
+        rank = int(np.sum(s > 1e-6 * max(1.0, s.max())))
+        return len(cols), len(cols) - rank
+
+
+def _expected_foot(limb: CoaxialLimb, leg: dict, q: np.ndarray) -> np.ndarray:
+    f = limb.fk(q)
+    return np.asarray(leg["hip_point"]) + (f @ MIRROR if leg["mirrored"] else f)
+
+
+def _connect(gui: bool = False) -> int:
+    p = _pb()
+    return p.connect(p.GUI if gui else p.DIRECT)
+
+
+def _setup(p, client: int, gravity: bool = True) -> None:
+    p.resetSimulation(physicsClientId=client)
+    p.setTimeStep(DT, physicsClientId=client)
+    p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client)
+    p.setGravity(0.0, 0.0, -9.81 if gravity else 0.0, physicsClientId=client)
+
+
+def _trajectories(rb: _Robot, limb: CoaxialLimb, t: np.ndarray) -> dict:
+    from linkforge.model.open_chain import chain_to_motor
+
+    out = {}
+    for leg, lg in rb.legs.items():
+        hip, ma, mb = lg["motor_joints"]
+        j2 = f"{leg}_j2"
+        lo2, hi2 = rb.limits(j2) if j2 in rb.lo.joints else (-0.5, 0.5)
+        ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo2], [0.0, 0.0, hi2]]))
+        dd = ends[:, 2] - ends[:, 1]
+        out[leg] = motor_trajectory(t, rb.limits(hip), rb.limits(ma), rb.limits(mb), (float(dd.min()), float(dd.max())))
+    return out
+
+
+def check_closed(build_dir: Path) -> list:
+    """The checks above on build_dir/urdf; [] when the build has no URDF."""
+    p = _pb()
+    urdf_dir = Path(build_dir) / "urdf"
+    if not any(urdf_dir.glob("*.closures.json")):
+        return []
+    design = load_design(build_dir)
+    limb = CoaxialLimb(design.limb)
+    per_leg = 4 if design.limb.wheel else 3
+    client = _connect()
+    rows = []
+    try:
+        # --- driven trajectory ----------------------------------------------------------------
+        _setup(p, client)
+        rb = _Robot(p, load_robot(urdf_dir, client, fixed_base=True))
+        if not rb.legs:
+            raise CheckError(f"{urdf_dir} sidecar lists no legs: rebuild with this linkforge version")
+        n = int(round(DURATION / DT))
+        t = np.arange(n) * DT
+        traj = _trajectories(rb, limb, t)
+        closure = dict.fromkeys(rb.legs, 0.0)
+        qlog = {leg: np.zeros((n, 3)) for leg in rb.legs}
+        flog = {leg: np.zeros((n, 3)) for leg in rb.legs}
+        t0 = time.perf_counter()
+        for k in range(n):
+            targets = {}
+            for leg, lg in rb.legs.items():
+                targets.update(zip(lg["motor_joints"], traj[leg][k]))
+            rb.drive(targets)
+            p.stepSimulation(physicsClientId=client)
+            for leg, lg in rb.legs.items():
+                closure[leg] = max(closure[leg], rb.closure_error(leg))
+                qlog[leg][k] = rb.q(lg["motor_joints"])
+                flog[leg][k] = rb.foot_in_base(leg)
+        wall = time.perf_counter() - t0
+        for leg, lg in rb.legs.items():
+            ok = bool(np.all(np.isfinite(flog[leg])))
+            exp = _expected_foot(limb, lg, qlog[leg])
+            foot = float(np.max(np.linalg.norm(flog[leg] - exp, axis=-1))) if ok else float("nan")
+            span = np.ptp(qlog[leg], axis=0)
+            rows.append(row(SIM, "closed", leg, "closure_error", closure[leg] if ok else float("nan"), CLOSURE_BOUND,
+                            "m", note=f"{DURATION:g} s driven at dt {DT:.4g} s, 2 point constraints per loop"))
+            rows.append(row(SIM, "closed", leg, "foot_error", foot, FOOT_BOUND, "m",
+                            note="swept (hip, A, B) = (" + ", ".join(f"{np.degrees(v):.0f}" for v in span) + ") deg"))
+        # --- degrees of freedom at home ---------------------------------------------------------
+        _setup(p, client)
+        rb = _Robot(p, load_robot(urdf_dir, client, fixed_base=True))
+        for leg in rb.legs:
+            joints, dof = rb.leg_dof(leg)
+            rows.append(row(SIM, "closed", leg, "dof", dof, per_leg, "", "==",
+                            note=f"{joints} movable joints, closure constraints removed their rank"))
+        rows.append(row(SIM, "closed", "robot", "constraints", len(rb.lo.constraints), None, "",
+                        note=f"JOINT_POINT2POINT; trajectory stepped in {wall:.1f} s"))
+        rows += _passive(p, client, urdf_dir, rb.legs)
+    finally:
+        p.disconnect(physicsClientId=client)
+    return rows
+
+
+def _passive(p, client: int, urdf_dir: Path, legs) -> list:
+    n = int(round(PASSIVE_TIME / DT))
+    # gravity off, motors free: the mechanism must stay where it is
+    _setup(p, client, gravity=False)
+    rb = _Robot(p, load_robot(urdf_dir, client, fixed_base=True))
+    f0 = {leg: rb.foot_in_base(leg) for leg in legs}
+    drift = dict.fromkeys(legs, 0.0)
+    for _ in range(n):
+        p.stepSimulation(physicsClientId=client)
+        for leg in legs:
+            drift[leg] = max(drift[leg], float(np.linalg.norm(rb.foot_in_base(leg) - f0[leg])))
+    # gravity on, motors holding home: after settling the foot must not creep
+    _setup(p, client, gravity=True)
+    rb = _Robot(p, load_robot(urdf_dir, client, fixed_base=True))
+    rb.drive({j: 0.0 for lg in rb.legs.values() for j in lg["motor_joints"]})
+    settle = int(round(2.0 / DT))
+    f2 = {}
+    for k in range(n):
+        p.stepSimulation(physicsClientId=client)
+        if k == settle:
+            f2 = {leg: rb.foot_in_base(leg) for leg in legs}
+    rows = []
+    for leg in legs:
+        f = rb.foot_in_base(leg)
+        creep = float(np.linalg.norm(f - f2[leg])) if np.all(np.isfinite(f)) else float("nan")
+        rows.append(row(SIM, "closed", leg, "passive_drift", drift[leg], DRIFT_BOUND, "m",
+                        note=f"{PASSIVE_TIME:g} s, body fixed, gravity off, motors free"))
+        rows.append(row(SIM, "closed", leg, "hold_creep", creep, DRIFT_BOUND, "m",
+                        note=f"2-{PASSIVE_TIME:g} s holding home under gravity"))
+    return rows
+
+
+@register_checker("pybullet", "PyBullet: URDF + sidecar point constraints driven along the check trajectory")
+def pybullet_checker(build_dir: Path) -> list:
+    return check_closed(build_dir)
+
+
+def has_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+@register_viewer("pybullet")
+def view(build_dir: Path, seconds: float | None = None) -> None:
+    """Open build_dir/urdf in the PyBullet GUI with a floor, loops closed, motors holding home.
+
+    Without a display it runs DIRECT for `seconds` (1 s by default) and logs one line saying so.
+    """
+    p = _pb()
+    gui = has_display()
+    client = _connect(gui)
+    try:
+        _setup(p, client)
+        import pybullet_data
+
+        p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
+        p.loadURDF("plane.urdf", physicsClientId=client)
+        rb = _Robot(p, load_robot(Path(build_dir), client))
+        rb.drive({j: 0.0 for lg in rb.legs.values() for j in lg["motor_joints"]})
+        if not gui:
+            steps = int(round((1.0 if seconds is None else seconds) / DT))
+            for _ in range(steps):
+                p.stepSimulation(physicsClientId=client)
+            err = max((rb.closure_error(leg) for leg in rb.legs), default=0.0)
+            log.warning("no display: ran %s in PyBullet DIRECT mode for %.1f s (%d loops closed, closure error "
+                        "%.1e m); set DISPLAY for the GUI", rb.lo.urdf.name, steps * DT, len(rb.lo.sidecar["closures"]),
+                        err)
+            return
+        end = None if seconds is None else time.time() + seconds
+        while p.isConnected(client) and (end is None or time.time() < end):
+            p.stepSimulation(physicsClientId=client)
+            time.sleep(DT)
+    finally:
+        if p.isConnected(client):
+            p.disconnect(physicsClientId=client)
