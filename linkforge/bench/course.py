@@ -142,7 +142,7 @@ class CourseSpec:
         x = np.asarray(x, dtype=float)
         h = np.zeros_like(x)
         e = self.edges
-        for b, lo in zip(self.blocks, e[:-1]):
+        for b, lo in zip(self.blocks, e[:-1], strict=False):
             inside = (x >= lo) & (x <= lo + b.length)
             h = np.where(inside, np.maximum(h, b.profile(x - lo)), h)
         return h
@@ -194,7 +194,7 @@ def build_course(spec: CourseSpec | None = None) -> CourseMap:
     h = np.repeat(spec.profile(x)[:, None], ny, axis=1)
     rng = np.random.default_rng(spec.seed)
     e = spec.edges
-    for b, lo in zip(spec.blocks, e[:-1]):
+    for b, lo in zip(spec.blocks, e[:-1], strict=False):
         if b.kind != "rough_slope" or spec.noise == 0:
             continue
         # legged_gym's random_uniform_terrain: uniform heights on a coarse grid, interpolated.
@@ -211,3 +211,44 @@ def build_course(spec: CourseSpec | None = None) -> CourseMap:
         h[sel] += f(np.stack([X.ravel(), Y.ravel()], axis=1)).reshape(X.shape)
     h = np.maximum(h, 0.0)
     return CourseMap(spec=spec, heights=h, origin=(float(x[0]), float(y[0])), start=(0.0, 0.0, 0.0))
+
+
+def to_terrain(course: CourseMap, direction: str = "forward"):
+    """The course as the RL env's `Terrain`, laid along world +x (forward) or world +y (sideways).
+
+    The robots start at the world origin facing +x either way; walking sideways (commanded +vy,
+    to the robot's left) they traverse the course along +y. One spawn point: the start line.
+    """
+    from linkforge.rl.terrain import Terrain
+
+    hs = course.horizontal_scale
+    h = course.heights
+    x0, y0 = course.origin  # course frame: progress, lateral
+    if direction == "forward":
+        heights, origin = h, (x0, y0)
+    elif direction == "sideways":
+        # world x = -lateral, world y = progress
+        heights = h[:, ::-1].T
+        origin = (-(y0 + (h.shape[1] - 1) * hs), x0)
+    else:
+        raise BenchError(f"direction = {direction!r} is unknown: choose forward or sideways")
+    spawn = np.array([[[0.0, 0.0, float(course.height_at(0.0, 0.0))]]])
+    return Terrain(heights=np.ascontiguousarray(heights), horizontal_scale=hs, origin=origin, spawn=spawn,
+                   tile_size=course.spec.length, tile_types=("traverse",), name=f"traverse_{direction}")
+
+
+def training_terrain(levels: int = 5, columns: int = 4, tile_size: float = 8.0, seed: int = 0,
+                     max_slope: float = 0.3, proportions=(0.5, 0.5, 0.0, 0.0, 0.0)):
+    """A legged_gym curriculum over the traverse course's terrain types only: smooth and rough
+    slopes whose lowest level is flat, rising to `max_slope` (above the course's 0.25) at the top
+    level; the rough tiles carry the same +-0.05 m noise as the course's rough block. This is the
+    RL env's `terrain = "traverse"` (the study's CPU default)."""
+    from linkforge.rl.terrain import DEFAULT_TILE_PARAMS, generate
+
+    # legged_gym: slope = 0.4 * difficulty, difficulty of row r = r / levels * difficulty_scale
+    top = (levels - 1) / levels
+    scale = max_slope / (DEFAULT_TILE_PARAMS["slope"] * top) if levels > 1 else 1.0
+    t = generate(levels=levels, columns=columns, tile_size=tile_size, proportions=proportions, seed=seed,
+                 difficulty_scale=scale)
+    t.name = "traverse"
+    return t

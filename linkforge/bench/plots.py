@@ -32,7 +32,7 @@ def _color(limb: str) -> str:
 
 def _shade_blocks(ax, course: dict, vertical: bool = True):
     edges = course["edges"]
-    for name, kind, lo, hi in zip(course["block_names"], course["block_kinds"], edges[:-1], edges[1:]):
+    for _name, kind, lo, hi in zip(course["block_names"], course["block_kinds"], edges[:-1], edges[1:], strict=False):
         ax.axvspan(lo, hi, color=BLOCK_COLORS.get(kind, "#eeeeee"), zorder=0, lw=0)
         if vertical:
             ax.axvline(lo, color="#999999", lw=0.6, ls="--", zorder=1)

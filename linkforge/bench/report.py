@@ -47,7 +47,7 @@ def _run(results, limb, direction):
 
 def flat_speeds(run: dict, course: dict) -> list[float]:
     """Per robot: distance over time across all flat blocks it crossed."""
-    flats = [n for n, k in zip(course["block_names"], course["block_kinds"]) if k == "flat"]
+    flats = [n for n, k in zip(course["block_names"], course["block_kinds"], strict=False) if k == "flat"]
     out = []
     for r in run["robots"]:
         bl = [r["blocks"][n] for n in flats]
@@ -178,7 +178,7 @@ def claims(results: dict) -> list[dict]:
     # 7. spherical fails the slope sideways
     c = {"key": "spherical fails the slope sideways", "claim": "Spherical robots walking sideways fail to climb the slope", "paper": "0/30 cross the slope"}
     r = _run(results, "spherical", "sideways")
-    slope = [n for n, k in zip(course["block_names"], course["block_kinds"]) if k == "slope"]
+    slope = [n for n, k in zip(course["block_names"], course["block_kinds"], strict=False) if k == "slope"]
     if r and slope:
         crossed = r["summary"]["blocks"][slope[0]]["crossed"]
         c["measured"] = f"{crossed}/{r['summary']['robots']} cross the slope"
@@ -194,7 +194,7 @@ def _block_table(results: dict, key: str, unit: str, digits: int) -> list[str]:
     course = results["course"]
     names = course["block_names"]
     lines = ["| limb | direction | " + " | ".join(names) + " |", "|---|---|" + "---|" * len(names)]
-    for k, run in results["runs"].items():
+    for _k, run in results["runs"].items():
         cells = []
         for n in names:
             e = run["summary"]["blocks"][n][key]

@@ -14,7 +14,7 @@ from collections.abc import Callable
 from dataclasses import asdict
 from pathlib import Path
 
-from linkforge.bench.course import CourseSpec, build_course
+from linkforge.bench.course import CourseSpec
 from linkforge.bench.errors import BenchError
 from linkforge.bench.records import CSV_FIELDS, DIRECTIONS, csv_rows, measure_run
 
@@ -124,13 +124,14 @@ def run_traverse(
     device: str = "cpu",
     command_line: str = "",
     progress: Callable[[str], None] | None = None,
+    cache_dir: Path | None = None,
 ) -> dict:
     """Run the benchmark and write its outputs into `out`; returns the results document."""
     from linkforge.bench.rollout import run_course
     from linkforge.export.writer import atomic_output_dir
 
     say = progress or log.info
-    limbs = parse_limbs(limbs) if not isinstance(limbs, list) else parse_limbs(limbs)
+    limbs = parse_limbs(limbs)
     if not (isinstance(robots, int) and robots >= 1):
         raise BenchError(f"robots = {robots!r} is invalid: it must be an integer >= 1")
     if not (time_limit > 0):
@@ -150,7 +151,8 @@ def run_traverse(
         for d in directions:
             say(f"{limb} {d}: {robots} robots, up to {time_limit:g} s")
             raw = run_course(pol[limb], limb=limb, spec=spec, direction=d, robots=robots, seed=seed,
-                             time_limit=time_limit, command_speed=command_speed, device=device)
+                             time_limit=time_limit, command_speed=command_speed, device=device,
+                             cache_dir=cache_dir)
             run = measure_run(limb=limb, direction=d, policy=str(pol[limb]), mass=raw["mass"], dt=raw["dt"],
                               edges=spec.edges, block_names=spec.block_names, pos=raw["pos"],
                               energy_steps=raw["energy_steps"], terminated=raw["terminated"],
@@ -178,3 +180,11 @@ def _cpus() -> int:
     import os
 
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def traverse_terrain(**kw):
+    """The RL env's training terrain `traverse`: a curriculum over the course's terrain types
+    (see linkforge.bench.course.training_terrain)."""
+    from linkforge.bench.course import training_terrain
+
+    return training_terrain(**kw)

@@ -68,3 +68,30 @@ def test_seed_changes_only_the_rough_block():
 def test_bad_blocks_refused(kw):
     with pytest.raises(BenchError):
         Block(**kw)
+
+
+@pytest.mark.parametrize("direction", ["forward", "sideways"])
+def test_env_terrain_lies_along_the_walking_direction(direction):
+    from linkforge.bench.course import to_terrain
+    from linkforge.bench.records import course_frame
+
+    m = build_course(CourseSpec())
+    t = to_terrain(m, direction)
+    rng = np.random.default_rng(0)
+    s = rng.uniform(-0.5, 25.0, 200)
+    lat = rng.uniform(-4.5, 4.5, 200)
+    world = np.stack([s, lat], 1) if direction == "forward" else np.stack([-lat, s], 1)
+    s2, lat2 = course_frame(world, direction)
+    np.testing.assert_allclose(np.stack([s2, lat2], 1), np.stack([s, lat], 1), atol=1e-12)
+    got = t.height_at(world[:, 0], world[:, 1])
+    want = np.array([m.height_at(a, b) for a, b in zip(s, lat, strict=False)])
+    np.testing.assert_allclose(got, want, atol=1e-9)
+    assert t.spawn.shape == (1, 1, 3) and t.spawn[0, 0, 2] == 0.0
+
+
+def test_training_terrain_has_only_the_course_types():
+    from linkforge.bench.course import training_terrain
+
+    t = training_terrain(levels=5, columns=4)
+    assert set(t.tile_types) == {"smooth_slope", "rough_slope"}
+    assert t.levels == 5 and t.types == 4

@@ -3,9 +3,7 @@
 import csv
 import json
 
-import pytest
-
-from linkforge.bench.report import DIRECTION, NOT, REPRODUCED, UNMEASURED, claims, render
+from linkforge.bench.report import DIRECTION, NOT, REPRODUCED, UNMEASURED, claims
 from linkforge.bench.traverse import write_outputs
 
 from ._synthetic import synthetic_results

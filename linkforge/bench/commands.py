@@ -1,0 +1,169 @@
+"""`linkforge bench traverse|wheel` and `linkforge study`: parse options, call one library function.
+
+Heavy work (MuJoCo, torch, matplotlib) is imported inside the library calls.
+"""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from pathlib import Path
+
+import click
+
+
+def _say(msg: str) -> None:
+    click.echo(f"  {msg}", err=True)
+
+
+def _command_line() -> str:
+    return "linkforge " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+
+
+@click.group()
+def bench():
+    """Benchmarks of trained policies: the paper's traverse course and the wheel-leg terrains.
+
+    \b
+    Example:
+      linkforge bench traverse --robots 30 --direction both --out bench/traverse
+      linkforge bench wheel --policy runs/wheel --out bench/wheel
+    """
+
+
+@bench.command()
+@click.option("--limbs", default="bennett,planar,spherical", show_default=True,
+              help="Comma-separated limbs to benchmark.")
+@click.option("--policy", "policies", multiple=True, metavar="LIMB=PATH",
+              help="A limb's policy (run directory or checkpoint); repeatable. Default: examples/policies/LIMB.")
+@click.option("--robots", type=int, default=30, show_default=True, help="Robots per limb and direction.")
+@click.option("--direction", type=click.Choice(["forward", "sideways", "both"]), default="both", show_default=True)
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the simulation and the rough surface.")
+@click.option("--time-limit", type=float, default=60.0, show_default=True,
+              help="Seconds a robot has to finish the 24 m course.")
+@click.option("--speed", "command_speed", type=float, default=1.0, show_default=True, help="Commanded speed, m/s.")
+@click.option("--device", default="cpu", show_default=True, help="Torch device of the env and policy.")
+@click.option("--out", type=click.Path(path_type=Path), default=Path("bench/traverse"), show_default=True,
+              help="Output directory (written atomically).")
+@click.option("--force", is_flag=True, help="Replace an existing output directory.")
+def traverse(limbs, policies, robots, direction, seed, time_limit, command_speed, device, out, force):
+    """The paper's traverse course: flat, flat, slope, rough slope (4 x 6 m), commanded 1 m/s.
+
+    Writes results.json, results.csv, trajectories.png, speed.png, cot.png and report.md.
+
+    \b
+    Example:
+      linkforge bench traverse --limbs bennett,planar --robots 10 --direction forward --out bench/t
+      linkforge bench traverse --policy bennett=runs/bennett --limbs bennett --out bench/b --force
+    """
+    from linkforge.bench.traverse import parse_directions, parse_limbs, parse_policy_args, run_traverse
+
+    res = run_traverse(limbs=parse_limbs(limbs), policies=parse_policy_args(policies), robots=robots,
+                       directions=parse_directions(direction), seed=seed, out=out, time_limit=time_limit,
+                       command_speed=command_speed, force=force, device=device, command_line=_command_line(),
+                       progress=_say)
+    _summary(res, out)
+
+
+def _summary(res: dict, out: Path) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from linkforge.bench.report import claims
+
+    t = Table(title="traverse benchmark")
+    for c in ("limb", "direction", "completed", "time (s)", "energy (J)", "COT"):
+        t.add_column(c)
+    for run in res["runs"].values():
+        s = run["summary"]
+
+        def f(e, d):
+            return "n/a" if e["mean"] is None else f"{e['mean']:.{d}f}"
+
+        t.add_row(run["limb"], run["direction"], f"{s['completed']}/{s['robots']}", f(s["time"], 1),
+                  f(s["energy"], 0), f(s["cot"], 3))
+    con = Console(stderr=False)
+    con.print(t)
+    for c in claims(res):
+        con.print(f"[bold]{c['verdict']}[/bold]: {c['key']} (paper {c['paper']}; this run {c['measured']})")
+    click.echo(f"wrote {out}/ (results.json, results.csv, plots, report.md)")
+
+
+@bench.command()
+@click.option("--policy", type=click.Path(path_type=Path), default=None,
+              help="The wheel-leg policy (run directory or checkpoint). Default: examples/policies/bennett-wheel.")
+@click.option("--terrains", default="flat,discrete,rough_slope,slope,stairs_down,stairs_up", show_default=True)
+@click.option("--commands", "cmds", default="forward,backward,left,right", show_default=True)
+@click.option("--robots", type=int, default=10, show_default=True, help="Robots per terrain and command.")
+@click.option("--speed", "command_speed", type=float, default=0.6, show_default=True, help="Commanded speed, m/s.")
+@click.option("--duration", type=float, default=10.0, show_default=True, help="Seconds per trial.")
+@click.option("--difficulty", type=float, default=0.4, show_default=True, help="Terrain difficulty in [0, 1].")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--device", default="cpu", show_default=True)
+@click.option("--out", type=click.Path(path_type=Path), default=Path("bench/wheel"), show_default=True)
+@click.option("--force", is_flag=True, help="Replace an existing output directory.")
+def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, seed, device, out, force):
+    """The wheel-leg policy on flat, discrete, rough slope, slope, stairs down and stairs up, commanded
+    forward, backward, left and right: success rate and speed per terrain and command.
+
+    \b
+    Example:
+      linkforge bench wheel --policy runs/wheel --robots 5 --out bench/wheel
+    """
+    from linkforge.bench.wheel import run_wheel
+
+    res = run_wheel(policy=policy, terrains=terrains, commands=cmds, robots=robots, command_speed=command_speed,
+                    duration=duration, difficulty=difficulty, seed=seed, device=device, out=out, force=force,
+                    command_line=_command_line(), progress=_say)
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title="wheel-leg benchmark: success rate / speed along the command (m/s)")
+    t.add_column("terrain")
+    for c in res["commands"]:
+        t.add_column(c)
+    for ter in res["terrains"]:
+        row = []
+        for c in res["commands"]:
+            cell = res["cells"][f"{ter}/{c}"]
+            sp = cell["speed"]["mean"]
+            row.append(f"{cell['success_rate']:.0%} / " + ("n/a" if sp is None else f"{sp:.2f}"))
+        t.add_row(ter, *row)
+    Console().print(t)
+    click.echo(f"wrote {out}/ (results.json, results.csv, report.md)")
+
+
+@click.command()
+@click.option("--preset", type=click.Choice(["cpu", "gpu"]), default="cpu", show_default=True,
+              help="cpu: small budget on the traverse terrain types; gpu: the paper's terrain mixture, 2048 robots.")
+@click.option("--config", "config_path", type=click.Path(path_type=Path, dir_okay=False), default=None,
+              help="A study TOML merged over the preset.")
+@click.option("--limbs", default=None, help="Comma-separated limbs (default: the config's).")
+@click.option("--iterations", type=int, default=None, help="Training iterations per limb.")
+@click.option("--envs", type=int, default=None, help="Training robots per limb.")
+@click.option("--robots", type=int, default=None, help="Benchmark robots per limb and direction.")
+@click.option("--seed", type=int, default=None)
+@click.option("--device", default=None, help="Torch device (cpu, cuda).")
+@click.option("--out", type=click.Path(path_type=Path), default=Path("study"), show_default=True,
+              help="Study directory; rerunning resumes it.")
+@click.option("--force", is_flag=True, help="Rerun every stage even when it is up to date.")
+def study(preset, config_path, limbs, iterations, envs, robots, seed, device, out, force):
+    """The whole comparison, resumable: build the limbs, train each, run the benchmarks, write the report.
+
+    Each stage is skipped when its outputs exist and its inputs (configs, upstream outputs) are
+    unchanged; an interrupted study resumes where it stopped.
+
+    \b
+    Example:
+      linkforge study --out study/                      # CPU default
+      linkforge study --preset gpu --device cuda --out study-gpu/
+      linkforge study --iterations 2 --envs 8 --robots 2 --out /tmp/tiny   # a smoke run
+    """
+    from linkforge.bench.study import load_study_config, run_study
+
+    cfg = load_study_config(preset=preset, path=config_path, limbs=limbs, iterations=iterations, envs=envs,
+                            robots=robots, seed=seed, device=device)
+    done = run_study(cfg, out, force=force, progress=_say, command_line=_command_line())
+    for d in done:
+        click.echo(f"{d['stage']}: {d['status']}" + (f" ({d['wall_s']:.0f} s)" if "wall_s" in d else ""))
+    click.echo(f"report: {out}/report.md")

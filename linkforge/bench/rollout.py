@@ -1,0 +1,130 @@
+"""Run N robots of a trained policy on a terrain with a fixed command, through the RL env.
+
+The env is the one the policy was trained in (its saved config), changed only where a benchmark
+must differ from training: the given terrain, one spawn point with no random offset or yaw, a fixed
+command, an episode longer than the trial, and no pushes or model randomization. The env's
+observation noise (the sensor model the policy was trained with) stays on and is seeded, so the
+robots start from the same pose but do not walk in lockstep (the paper's 30 robots differ too).
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from linkforge.bench.errors import BenchError, PolicyNotFoundError
+
+log = logging.getLogger(__name__)
+
+
+def bench_config(cfg: dict, robots: int, seed: int, duration: float, command, device: str = "cpu") -> dict:
+    """The policy's training config adapted to a benchmark trial (see the module docstring)."""
+    c = copy.deepcopy(cfg)
+    c["env"]["num_envs"] = int(robots)
+    c["env"]["seed"] = int(seed)
+    c["env"]["episode_length_s"] = float(duration) + 10.0  # never time out inside a trial
+    if device != "cpu":
+        c["env"]["device"] = device
+    c["terrain"]["spawn_radius"] = 0.0
+    c["terrain"]["curriculum"] = False
+    c["init"]["yaw_range"] = 0.0
+    c["init"]["joint_noise"] = 0.0
+    c["randomization"]["enabled"] = False
+    c["commands"]["fixed"] = [float(command[0]), float(command[1]), float(command[2])]
+    c["commands"]["heading_command"] = True
+    c["commands"]["resampling_time"] = 1.0e9
+    return c
+
+
+def load(path: Path):
+    """(policy_fn, env_cfg) of a run directory or checkpoint, via the RL package."""
+    path = Path(path)
+    if not path.exists():
+        raise PolicyNotFoundError(f"policy = {str(path)!r} does not exist")
+    from linkforge.rl.policy import load_policy
+
+    return load_policy(path)
+
+
+def model_mass(env) -> float:
+    """Total mass of the robot in the compiled scene (every body but the world), kg."""
+    return float(np.asarray(env.mj_model.body_mass)[1:].sum())
+
+
+def rollout(policy_path: Path, terrain, command, robots: int, duration: float, seed: int = 0,
+            limb: str | None = None, device: str = "cpu", stop=None, cache_dir=None) -> dict:
+    """Step `robots` robots for `duration` seconds (or until `stop(pos, done)` says all are done).
+
+    Returns pos (T + 1, N, 3), energy_steps (T, N) (J, from the env's per-physics-step sum of
+    |tau qdot| dt over all motors), terminated (T, N), dt, mass, limb, wall_s, unstable.
+    """
+    import torch
+
+    from linkforge.rl.env import LinkforgeEnv
+
+    policy, cfg = load(policy_path)
+    if limb is not None and cfg["env"]["limb"] != limb:
+        raise BenchError(f"policy {str(policy_path)!r} was trained for limb {cfg['env']['limb']!r}, not {limb!r}")
+    cfg = bench_config(cfg, robots, seed, duration, command, device)
+    t0 = time.time()
+    env = LinkforgeEnv(cfg, terrain=terrain, cache_dir=cache_dir)
+    try:
+        T = int(math.ceil(duration / env.dt))
+        N = env.num_envs
+        pos = np.zeros((T + 1, N, 3))
+        energy = np.zeros((T, N))
+        term = np.zeros((T, N), dtype=bool)
+        obs = env.get_observations()
+        pos[0] = env.base_pos.cpu().numpy()
+        done = np.zeros(N, dtype=bool)
+        steps = T
+        for t in range(T):
+            before = env.energy.detach().cpu().numpy().astype(float).copy()
+            with torch.inference_mode():
+                act = policy(obs)
+            obs, _, dones, _ = env.step(act)
+            d = dones.cpu().numpy().astype(bool)
+            after = env.energy.detach().cpu().numpy().astype(float)
+            # a robot reset inside this step has its energy zeroed: its step is dropped anyway
+            energy[t] = np.where(d, 0.0, after - before)
+            term[t] = d
+            pos[t + 1] = env.base_pos.cpu().numpy()
+            done |= d
+            if stop is not None:
+                done |= stop(pos[t + 1])
+            if done.all():
+                steps = t + 1
+                break
+        mass = model_mass(env)
+        out = {"pos": pos[: steps + 1], "energy_steps": energy[:steps], "terminated": term[:steps],
+               "dt": float(env.dt), "mass": mass, "limb": cfg["env"]["limb"], "unstable": int(env.unstable_count),
+               "wall_s": time.time() - t0}
+    finally:
+        env.close()
+    return out
+
+
+def run_course(policy_path: Path, *, limb: str, spec, direction: str, robots: int, seed: int, time_limit: float,
+               command_speed: float = 1.0, device: str = "cpu", cache_dir=None) -> dict:
+    """One (limb, direction) trial on the traverse course; stops once every robot finished or fell."""
+    from linkforge.bench.course import build_course, to_terrain
+    from linkforge.bench.records import course_frame
+
+    course = build_course(spec)
+    terrain = to_terrain(course, direction)
+    command = (command_speed, 0.0, 0.0) if direction == "forward" else (0.0, command_speed, 0.0)
+
+    def finished(p):
+        s, _ = course_frame(p[:, :2], direction)
+        return s >= spec.length
+
+    out = rollout(policy_path, terrain, command, robots, time_limit, seed=seed, limb=limb, device=device,
+                  stop=finished, cache_dir=cache_dir)
+    out["start_xy"] = (0.0, 0.0)
+    log.info("%s %s: %d steps in %.1f s", limb, direction, len(out["energy_steps"]), out["wall_s"])
+    return out
