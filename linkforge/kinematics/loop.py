@@ -23,7 +23,7 @@ from linkforge.design.params import LoopDesign
 from linkforge.errors import SingularityError
 
 SINGULAR_TOL = 1e-6  # rad: input angles this close to 0 or pi (mod 2 pi) are refused
-CHUNK = 4096  # input angles per block: about 40 float64 buffers of this length stay in L2
+CHUNK = 8192  # input angles per block: the 32 float64 work buffers (2 MiB) stay in the L2/L3 caches
 
 
 @dataclass(frozen=True)
