@@ -68,7 +68,7 @@ class _Robot:
             for f in c["frames"]:
                 F = _pose(f)
                 pts.append([(f["link"], F[:3, 3] + s * CLOSURE_SPAN * F[:3, 2]) for s in (-0.5, 0.5)])
-            self.closures.setdefault(c.get("leg"), []).append(list(zip(pts[0], pts[1])))
+            self.closures.setdefault(c.get("leg"), []).append(list(zip(pts[0], pts[1], strict=True)))
         self.acts = {a["joint"]: a for a in side.get("actuators", [])}
 
     def point(self, link: str, p_local) -> np.ndarray:
@@ -115,32 +115,36 @@ class _Robot:
                                          physicsClientId=self.lo.client)
 
     def leg_dof(self, leg: str) -> tuple[int, int]:
-        """(movable joints of the leg, those minus the rank of its closure constraint Jacobian)."""
-        p, lo = self.p, self.lo
-        movable = [i for i in range(p.getNumJoints(lo.body, physicsClientId=lo.client))
-                   if p.getJointInfo(lo.body, i, physicsClientId=lo.client)[2] != p.JOINT_FIXED]
-        q = [p.getJointState(lo.body, i, physicsClientId=lo.client)[0] for i in movable]
-        zero = [0.0] * len(movable)
-        cols = [k for k, i in enumerate(movable)
-                if p.getJointInfo(lo.body, i, physicsClientId=lo.client)[1].decode().startswith(f"{leg}_")]
-        rows = []
-        from linkforge.export.pybullet import _in_com
+        """(movable joints of the leg, those minus the rank of its closure constraints' Jacobian).
 
-        for pairs in self.closures.get(leg, []):
-            for (la, pa), (lb, pb) in pairs:
-                Js = []
-                for link, pt in ((la, pa), (lb, pb)):
-                    idx = lo.links[link]
-                    lin, _ = p.calculateJacobian(lo.body, idx, _in_com(p, lo.body, idx, lo.client, pt), q, zero, zero,
-                                                 physicsClientId=lo.client)
-                    Js.append(np.asarray(lin))
-                rows.append(Js[0] - Js[1])
-        if not rows:
+        The Jacobian of every paired point's separation is taken by central differences through
+        PyBullet's own forward kinematics (resetJointState + getLinkState) at the current pose,
+        which is restored afterwards.
+        """
+        p, lo = self.p, self.lo
+        cols = [i for n, i in lo.joints.items() if n.startswith(f"{leg}_")
+                and p.getJointInfo(lo.body, i, physicsClientId=lo.client)[2] != p.JOINT_FIXED]
+        pairs = [pr for group in self.closures.get(leg, []) for pr in group]
+        if not pairs:
             return len(cols), len(cols)
-        J = np.vstack(rows)[:, cols]
+        q0 = self.q_idx(cols)
+
+        def sep(q):
+            for i, v in zip(cols, q, strict=True):
+                p.resetJointState(lo.body, i, float(v), 0.0, physicsClientId=lo.client)
+            return np.concatenate([self.point(la, pa) - self.point(lb, pb) for (la, pa), (lb, pb) in pairs])
+
+        eps = 1e-5
+        E = np.eye(len(cols)) * eps
+        J = np.stack([(sep(q0 + E[k]) - sep(q0 - E[k])) / (2 * eps) for k in range(len(cols))], axis=1)
+        sep(q0)
         s = np.linalg.svd(J, compute_uv=False)
         rank = int(np.sum(s > 1e-6 * max(1.0, s.max())))
         return len(cols), len(cols) - rank
+
+    def q_idx(self, idx) -> np.ndarray:
+        st = self.p.getJointStates(self.lo.body, list(idx), physicsClientId=self.lo.client)
+        return np.array([s[0] for s in st])
 
 
 def _expected_foot(limb: CoaxialLimb, leg: dict, q: np.ndarray) -> np.ndarray:
@@ -201,7 +205,7 @@ def check_closed(build_dir: Path) -> list:
         for k in range(n):
             targets = {}
             for leg, lg in rb.legs.items():
-                targets.update(zip(lg["motor_joints"], traj[leg][k]))
+                targets.update(zip(lg["motor_joints"], traj[leg][k], strict=True))
             rb.drive(targets)
             p.stepSimulation(physicsClientId=client)
             for leg, lg in rb.legs.items():
