@@ -1,7 +1,7 @@
 """MuJoCo checks of the closed-loop MJCF (mjcf/robot.xml) and the open chain
 (open_chain/mjcf/robot.xml with open_chain/mapping.json).
 
-Closed model, body fixed (the free joint removed), at the model's own timestep:
+Closed model, body fixed (the free joint removed), contacts off, at the model's own timestep:
   closure_error  max distance between the two sites of every closure connect while the motors
                  follow the check trajectory (linkforge.check.trajectory), bound 1e-4 m
   foot_error     max |foot site - analytic foot (CoaxialLimb.fk at the simulated motor angles)|, 1 mm
@@ -63,6 +63,9 @@ def load_fixed(path: Path):
         spec.delete(k)
     m = spec.compile()
     m.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE  # efc_J dense, for the closure rank
+    # The checks measure the mechanism: the sweep drives all four legs over their full ranges at
+    # once, where neighbouring legs would hit each other, so contacts are off.
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
     return m, mujoco.MjData(m)
 
 

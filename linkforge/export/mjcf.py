@@ -26,7 +26,7 @@ CLOSURE_SPAN = 0.03  # m, distance between the two connect points on the cut joi
 # Closure softness: time constant 2 dt (the stiffest MuJoCo allows at dt without refsafe warnings)
 # and a near-rigid impedance; with it the loop stays closed to < 1e-4 m along driven trajectories.
 CLOSURE_SOLREF = (2 * TIMESTEP, 1.0)
-CLOSURE_SOLIMP = (0.995, 0.9995, 0.001, 0.5, 2.0)
+CLOSURE_SOLIMP = (0.999, 0.9999, 0.001, 0.5, 2.0)
 WORLD_BIT, BASE_BIT = 1, 1 << 5
 GROUP_VISUAL, GROUP_COLLISION = 2, 3
 
@@ -149,8 +149,7 @@ def robot_xml(model: RobotModel, meshdir: str = "assets") -> ET.Element:
     wb = ET.SubElement(root, "worldbody")
     top = model.root
     T0 = np.eye(4)
-    if model.floating:
-        T0[2, 3] = model.base_height
+    T0[2, 3] = model.base_height  # the feet touch the ground at home
     csites = closure_sites(model)
     _body(wb, model, top, T0, csites)
     wb[0].set("childclass", "linkforge")

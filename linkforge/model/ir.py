@@ -200,19 +200,16 @@ class RobotModel:
     def poses(self, q: dict | None = None) -> dict[str, np.ndarray]:
         """World poses of every body for joint angles q (missing = home); root at base_height."""
         q = q or {}
-        out: dict[str, np.ndarray] = {}
+        root = np.eye(4)
+        root[2, 3] = self.base_height
+        out: dict[str, np.ndarray] = {self.root: root}
         for j in self.joints:
             if j.type == "free":
-                T = np.eye(4)
-                T[2, 3] = self.base_height
-                out[j.child] = q.get(j.name, T)
+                out[j.child] = q.get(j.name, root)
                 continue
             parent = out[j.parent]
             ang = q.get(j.name, self.home.get(j.name, 0.0))
             out[j.child] = parent @ j.origin @ axis_rotation(j.axis, ang if j.type != "fixed" else 0.0)
-        for b in self.bodies:
-            if b.name not in out:  # fixed root
-                out[b.name] = np.eye(4)
         return out
 
 

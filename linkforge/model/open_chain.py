@@ -107,6 +107,10 @@ def build_open_chain(model: RobotModel) -> RobotModel:
         inertial = combine([b.inertial] + lumped[b.name]) if b.name in lumped else b.inertial
         bodies.append(Body(b.name, inertial, b.visuals, b.collisions, b.leg, b.part, b.mirrored))
     rename = {"motor_b": "thigh", "j2": "knee"}
+    _, g = theta2_of(limb.loop, limb.home[0])
+    g = abs(float(g))
+    arm = {j.leg: j.armature for j in model.joints if j.role == "motor_a"}
+    damp = {j.leg: j.damping for j in model.joints if j.role == "motor_a"}
     joints = []
     for j in model.joints:
         if j.child in removed:
@@ -114,11 +118,14 @@ def build_open_chain(model: RobotModel) -> RobotModel:
         if j.role in rename:
             role = rename[j.role]
             limits = j.limits  # thigh: motor B's range; knee: j2's (theta1's range through the loop)
-            j = Joint(_rename(j.leg, role), j.type, j.parent, j.child, j.origin, j.axis, limits, j.damping,
-                      j.armature, j.frictionloss, True, j.leg, role)
+            # The motors' rotor inertia and damping seen by the chain joints (diagonal of
+            # J^-T diag J^-1): the thigh moves both motors (knee held), the knee moves motor A by 1/g.
+            scale = 2.0 if role == "thigh" else 1.0 / (g * g)
+            j = Joint(_rename(j.leg, role), j.type, j.parent, j.child, j.origin, j.axis, limits,
+                      scale * damp[j.leg], scale * arm[j.leg], j.frictionloss, True, j.leg, role)
         joints.append(j)
     acts, wheels = [], []
-    _, dth2_home = theta2_of(limb.loop, limb.home[0])
+    dth2_home = g
     for a in model.actuators:
         jt = model.joint(a.joint)
         if jt.role == "hip":
