@@ -78,7 +78,7 @@ def summarize_run(robots: list[dict], block_names: list[str], confidence: float 
 
     Each robot dict holds: completed (bool), time (s or None), energy (J, to the finish or to its
     end), blocks: {name: {energy, time, distance, speed, cot}}. Completion time and total energy
-    are averaged over the robots that completed; per-block figures over the robots that crossed
+    are averaged over the robots that completed, progress (distance reached) over all; per-block figures over the robots that crossed
     the block (distance equal to the block's length).
     """
     n = len(robots)
@@ -91,6 +91,7 @@ def summarize_run(robots: list[dict], block_names: list[str], confidence: float 
         "energy": mean_ci([r["energy"] for r in done], confidence).to_dict(),
         "cot": mean_ci([r["cot"] for r in done], confidence).to_dict(),
         "speed": mean_ci([r["speed"] for r in done], confidence).to_dict(),
+        "progress": mean_ci([r.get("progress") for r in robots], confidence).to_dict(),
         "blocks": {},
     }
     for name in block_names:

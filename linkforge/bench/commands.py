@@ -72,7 +72,7 @@ def _summary(res: dict, out: Path) -> None:
     from linkforge.bench.report import claims
 
     t = Table(title="traverse benchmark")
-    for c in ("limb", "direction", "completed", "time (s)", "energy (J)", "COT"):
+    for c in ("limb", "direction", "completed", "reached (m)", "time (s)", "energy (J)", "COT"):
         t.add_column(c)
     for run in res["runs"].values():
         s = run["summary"]
@@ -80,7 +80,7 @@ def _summary(res: dict, out: Path) -> None:
         def f(e, d):
             return "n/a" if e["mean"] is None else f"{e['mean']:.{d}f}"
 
-        t.add_row(run["limb"], run["direction"], f"{s['completed']}/{s['robots']}", f(s["time"], 1),
+        t.add_row(run["limb"], run["direction"], f"{s['completed']}/{s['robots']}", f(s["progress"], 1), f(s["time"], 1),
                   f(s["energy"], 0), f(s["cot"], 3))
     con = Console(stderr=False)
     con.print(t)

@@ -241,8 +241,9 @@ def render(results: dict, plots: list[str] | None = None) -> str:
               + (f" ({'; '.join(rep)})" if rep else "") + ", and does not reproduce "
               + (f"{len(nrep)} ({'; '.join(nrep)})" if nrep else "any other")
               + (f"; {len(unm)} could not be measured in this run ({'; '.join(unm)})." if unm else "."), ""]
-    lines += ["## Per run", "", "| limb | direction | policy | mass (kg) | completed | time (s) | energy (J) | COT |",
-              "|---|---|---|---|---|---|---|---|"]
+    lines += ["## Per run", "",
+              "| limb | direction | policy | mass (kg) | completed | reached (m) | time (s) | energy (J) | COT |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for run in results["runs"].values():
         s = run["summary"]
 
@@ -252,7 +253,7 @@ def render(results: dict, plots: list[str] | None = None) -> str:
             return f"{e['mean']:.{d}f}" + (f" ± {(e['hi'] - e['lo']) / 2:.{d}f}" if e["lo"] is not None else "")
 
         lines.append(f"| {run['limb']} | {run['direction']} | `{run['policy']}` | {run['mass']:.3f} | "
-                     f"{s['completed']}/{s['robots']} | {f(s['time'], 1)} | {f(s['energy'], 0)} | {f(s['cot'], 3)} |")
+                     f"{s['completed']}/{s['robots']} | {f(s['progress'], 1)} | {f(s['time'], 1)} | {f(s['energy'], 0)} | {f(s['cot'], 3)} |")
     lines += ["", "### Speed per block (m/s, mean ± 95% CI half-width)", ""] + _block_table(results, "speed", "", 3)
     lines += ["", "### COT per block (mean ± 95% CI half-width)", ""] + _block_table(results, "cot", "", 3)
     lines += ["", "### Energy per block (J)", ""] + _block_table(results, "energy", "", 1)

@@ -41,14 +41,14 @@ def bench_config(cfg: dict, robots: int, seed: int, duration: float, command, de
     return c
 
 
-def load(path: Path):
-    """(policy_fn, env_cfg) of a run directory or checkpoint, via the RL package."""
+def load(path: Path, device: str = "cpu"):
+    """(policy_fn, env_cfg) of a run directory, checkpoint or policy folder, via the RL package."""
     path = Path(path)
     if not path.exists():
         raise PolicyNotFoundError(f"policy = {str(path)!r} does not exist")
     from linkforge.rl.policy import load_policy
 
-    return load_policy(path)
+    return load_policy(path, device=device)
 
 
 def model_mass(env) -> float:
@@ -67,7 +67,7 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
 
     from linkforge.rl.env import LinkforgeEnv
 
-    policy, cfg = load(policy_path)
+    policy, cfg = load(policy_path, device)
     if limb is not None and cfg["env"]["limb"] != limb:
         raise BenchError(f"policy {str(policy_path)!r} was trained for limb {cfg['env']['limb']!r}, not {limb!r}")
     cfg = bench_config(cfg, robots, seed, duration, command, device)
@@ -89,9 +89,10 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
                 act = policy(obs)
             obs, _, dones, _ = env.step(act)
             d = dones.cpu().numpy().astype(bool)
-            after = env.energy.detach().cpu().numpy().astype(float)
-            # a robot reset inside this step has its energy zeroed: its step is dropped anyway
-            energy[t] = np.where(d, 0.0, after - before)
+            if hasattr(env, "energy_step"):  # this step's sum of |tau qdot| dt over motors and physics steps
+                energy[t] = env.energy_step.detach().cpu().numpy().astype(float)
+            else:  # the running sum since reset (zeroed for a robot reset inside the step)
+                energy[t] = np.where(d, 0.0, env.energy.detach().cpu().numpy().astype(float) - before)
             term[t] = d
             pos[t + 1] = env.base_pos.cpu().numpy()
             done |= d

@@ -1,0 +1,314 @@
+"""`linkforge study`: the paper's comparison as one resumable pipeline.
+
+Stages, each skipped when up to date (linkforge.bench.stages):
+  build/<limb>    the preset robot's MJCF (linkforge build --formats mjcf) into build/<limb>/
+  train/<limb>    PPO on the configured terrain into train/<limb>/ (an interrupted run resumes from
+                  its last checkpoint, since the rl runner checkpoints atomically)
+  traverse        the traverse benchmark with the trained policies into traverse/
+  wheel           (when enabled) build + train the wheel-leg robot, then the wheel benchmark
+  report          report.md: the traverse report, the wheel table, and how the study was run
+
+Presets: `cpu` trains on the traverse course's terrain types (flat, smooth and rough slopes) with a
+budget that fits a 2-core machine; `gpu` is the paper's scale: its full legged_gym terrain mixture
+(smooth slope, rough slope, stairs up, stairs down, discrete; 0.1/0.1/0.35/0.25/0.2, 10 levels x 20
+columns) with 2048 robots on MuJoCo Warp. A TOML file (same keys as PRESETS) is merged over the preset.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import logging
+import shutil
+import time
+from pathlib import Path
+
+import tomllib
+
+from linkforge.bench.errors import BenchError
+from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
+from linkforge.export.writer import write_atomic
+
+log = logging.getLogger(__name__)
+
+PRESETS: dict = {
+    "cpu": {
+        "limbs": ["bennett", "planar", "spherical"],
+        "seed": 0,
+        "train": {
+            "terrain": "traverse",
+            "model": "closed",
+            "envs": 256,
+            "iterations": 300,
+            "backend": "mujoco",
+            "device": "cpu",
+            "overrides": {},  # merged into every limb's rl config (linkforge.rl.config sections)
+            "limb": {},  # per-limb overrides, e.g. {"planar": {"rewards": {...}}}
+        },
+        "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0},
+        "wheel": {"enabled": False, "terrain": "rough", "iterations": 300, "robots": 10, "speed": 0.6,
+                  "duration": 10.0, "difficulty": 0.4},
+    },
+    "gpu": {
+        "limbs": ["bennett", "planar", "spherical"],
+        "seed": 0,
+        "train": {
+            "terrain": "rough",
+            "model": "closed",
+            "envs": 2048,
+            "iterations": 1500,
+            "backend": "warp",
+            "device": "cuda",
+            "overrides": {"terrain": {"levels": 10, "columns": 20,
+                                      "proportions": [0.1, 0.1, 0.35, 0.25, 0.2]}},
+            "limb": {},
+        },
+        "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0},
+        "wheel": {"enabled": True, "terrain": "rough", "iterations": 1500, "robots": 30, "speed": 0.6,
+                  "duration": 10.0, "difficulty": 0.4},
+    },
+}
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in (over or {}).items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def load_study_config(preset: str = "cpu", path: Path | None = None, limbs=None, iterations=None, envs=None,
+                      robots=None, seed=None, device=None) -> dict:
+    """The preset <- TOML file <- command-line values, validated."""
+    if preset not in PRESETS:
+        raise BenchError(f"preset = {preset!r} is unknown: choose one of {', '.join(PRESETS)}")
+    cfg = copy.deepcopy(PRESETS[preset])
+    if path is not None:
+        path = Path(path)
+        if not path.is_file():
+            raise BenchError(f"config = {str(path)!r} does not exist")
+        try:
+            over = tomllib.loads(path.read_text())
+        except tomllib.TOMLDecodeError as exc:
+            raise BenchError(f"config = {str(path)!r} is not valid TOML: {exc}") from exc
+        unknown = set(over) - set(cfg)
+        if unknown:
+            raise BenchError(f"config key = {sorted(unknown)[0]!r} is unknown: valid keys are {', '.join(cfg)}")
+        cfg = _merge(cfg, over)
+    if limbs is not None:
+        from linkforge.bench.traverse import parse_limbs
+
+        cfg["limbs"] = parse_limbs(limbs, allowed=("bennett", "planar", "spherical"))
+    if iterations is not None:
+        cfg["train"]["iterations"] = iterations
+        cfg["wheel"]["iterations"] = iterations
+    if envs is not None:
+        cfg["train"]["envs"] = envs
+    if robots is not None:
+        cfg["traverse"]["robots"] = robots
+        cfg["wheel"]["robots"] = robots
+    if seed is not None:
+        cfg["seed"] = seed
+    if device is not None:
+        cfg["train"]["device"] = device
+    cfg["preset"] = preset
+    _validate(cfg)
+    return cfg
+
+
+def _validate(cfg: dict) -> None:
+    from linkforge.bench.traverse import parse_directions, parse_limbs
+
+    parse_limbs(cfg["limbs"], allowed=("bennett", "planar", "spherical"))
+    t = cfg["train"]
+    for k in ("envs", "iterations"):
+        if not (isinstance(t[k], int) and t[k] >= 1):
+            raise BenchError(f"train {k} = {t[k]!r} is invalid: it must be an integer >= 1")
+    if not (isinstance(cfg["traverse"]["robots"], int) and cfg["traverse"]["robots"] >= 1):
+        raise BenchError(f"traverse robots = {cfg['traverse']['robots']!r} is invalid: it must be an integer >= 1")
+    for d in cfg["traverse"]["directions"]:
+        parse_directions(d)
+    if t["terrain"] not in ("flat", "rough", "traverse"):
+        raise BenchError(f"train terrain = {t['terrain']!r} is unknown: choose flat, rough or traverse")
+
+
+# --------------------------------------------------------------------------------------- stages
+
+def _build_stage(root: Path, limb: str) -> Stage:
+    from linkforge import __version__
+    from linkforge.design.presets import for_limb
+
+    design = for_limb(limb)
+    out = f"build/{limb}"
+
+    def run():
+        from linkforge.build import build
+
+        build(design, root / out, formats="mjcf", force=True)
+
+    return Stage(f"build/{limb}", lambda: {"design": design.to_dict(), "formats": "mjcf", "version": __version__},
+                 [out], run)
+
+
+def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool = False) -> Stage:
+    from linkforge.rl.runner import latest_checkpoint
+
+    run_dir = root / "train" / limb
+    iters = int(tcfg["iterations"])
+    ckpt = f"train/{limb}/checkpoints/model_{iters}.pt"
+    build_name = f"build/{limb}"
+
+    def inputs():
+        return {"train": {k: v for k, v in tcfg.items() if k != "limb"},
+                "limb_overrides": tcfg.get("limb", {}).get(limb, {}), "seed": cfg["seed"],
+                "build": hash_outputs(root, [build_name])}
+
+    def run():
+        from linkforge.rl.runner import train
+
+        marker = run_dir / "study_inputs.json"
+        want = hash_json(inputs())
+        resume = (not fresh and run_dir.exists() and marker.exists() and json.loads(marker.read_text()).get("inputs") == want
+                  and latest_checkpoint(run_dir) is not None)
+        if not resume and run_dir.exists():
+            shutil.rmtree(run_dir)  # a run with other inputs cannot be continued
+        run_dir.mkdir(parents=True, exist_ok=True)
+        if not resume:
+            write_atomic(marker, json.dumps({"inputs": want}) + "\n")
+        else:
+            say(f"train/{limb}: resuming from {latest_checkpoint(run_dir).name}")
+        over = _merge(tcfg.get("overrides", {}), tcfg.get("limb", {}).get(limb, {}))
+
+        def cb(st):
+            i = st["iteration"]
+            if i == 1 or i % 10 == 0 or i == st["end"]:
+                say(f"train/{limb}: iteration {i}/{st['end']}, reward {st['mean_reward']:.3g}, "
+                    f"{st['total_steps_per_s']:.0f} steps/s")
+
+        train(limb=limb, model=tcfg["model"], terrain=tcfg["terrain"], envs=int(tcfg["envs"]), iterations=iters,
+              backend=tcfg["backend"], device=tcfg["device"], seed=int(cfg["seed"]), out=run_dir, resume=resume,
+              overrides=over, callback=cb, cache_dir=root / "cache")
+
+    return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run)
+
+
+def _traverse_stage(root: Path, cfg: dict) -> Stage:
+    tv = cfg["traverse"]
+    iters = int(cfg["train"]["iterations"])
+    pols = {limb: f"train/{limb}/checkpoints/model_{iters}.pt" for limb in cfg["limbs"]}
+
+    def inputs():
+        from linkforge import __version__
+
+        return {"traverse": tv, "seed": cfg["seed"], "version": __version__,
+                "policies": {k: hash_outputs(root, [v]) for k, v in pols.items()}}
+
+    def run():
+        from linkforge.bench.traverse import run_traverse
+
+        run_traverse(limbs=list(cfg["limbs"]), policies={k: root / v for k, v in pols.items()},
+                     robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
+                     out=root / "traverse", time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
+                     force=True, command_line=cfg.get("_command_line", "linkforge study"),
+                     cache_dir=root / "cache")
+
+    return Stage("traverse", inputs, ["traverse/results.json", "traverse/report.md"], run)
+
+
+def _wheel_stages(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
+    w = cfg["wheel"]
+    tcfg = _merge(cfg["train"], {"terrain": w["terrain"], "iterations": int(w["iterations"])})
+    stages = [_build_stage(root, "bennett-wheel"), _train_stage(root, cfg, "bennett-wheel", tcfg, say, fresh)]
+    pol = f"train/bennett-wheel/checkpoints/model_{int(w['iterations'])}.pt"
+
+    def inputs():
+        return {"wheel": w, "seed": cfg["seed"], "policy": hash_outputs(root, [pol])}
+
+    def run():
+        from linkforge.bench.wheel import run_wheel
+
+        run_wheel(policy=root / pol, robots=int(w["robots"]), command_speed=float(w["speed"]),
+                  duration=float(w["duration"]), difficulty=float(w["difficulty"]), seed=int(cfg["seed"]),
+                  out=root / "wheel", force=True, command_line="linkforge study", cache_dir=root / "cache")
+
+    stages.append(Stage("wheel", inputs, ["wheel/results.json", "wheel/report.md"], run))
+    return stages
+
+
+def _report_stage(root: Path, cfg: dict) -> Stage:
+    parts = ["traverse/report.md"] + (["wheel/report.md"] if cfg["wheel"]["enabled"] else [])
+
+    def inputs():
+        return {"parts": hash_outputs(root, parts), "cfg": {k: v for k, v in cfg.items() if not k.startswith("_")}}
+
+    def run():
+        write_atomic(root / "report.md", render_study(root, cfg))
+
+    return Stage("report", inputs, ["report.md"], run)
+
+
+def stages_for(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
+    """The study's stages in order; fresh: training starts over instead of resuming a checkpoint."""
+    st = []
+    for limb in cfg["limbs"]:
+        st.append(_build_stage(root, limb))
+        st.append(_train_stage(root, cfg, limb, cfg["train"], say, fresh))
+    st.append(_traverse_stage(root, cfg))
+    if cfg["wheel"]["enabled"]:
+        st += _wheel_stages(root, cfg, say, fresh)
+    st.append(_report_stage(root, cfg))
+    return st
+
+
+def _stamp_walls(root: Path) -> dict[str, float]:
+    out = {}
+    for f in sorted((root / ".stamps").glob("*.json")):
+        try:
+            d = json.loads(f.read_text())
+            out[d["stage"]] = float(d.get("wall_s", 0.0))
+        except (OSError, ValueError, KeyError):
+            continue
+    return out
+
+
+def render_study(root: Path, cfg: dict) -> str:
+    """The study's report: how it was run, then the traverse (and wheel) reports, links fixed up."""
+    import re
+
+    t = cfg["train"]
+    walls = _stamp_walls(root)
+    lines = ["# linkforge study", "",
+             f"Preset `{cfg['preset']}`, limbs {', '.join(cfg['limbs'])}, seed {cfg['seed']}. Training: "
+             f"{t['iterations']} PPO iterations x {t['envs']} robots x 24 steps per limb on terrain "
+             f"`{t['terrain']}` ({t['backend']} on {t['device']}, model `{t['model']}`).", "",
+             "| stage | wall time of its last run (s) |", "|---|---|"]
+    for k, v in walls.items():
+        lines.append(f"| {k} | {v:.0f} |")
+    lines.append("")
+    for part in ("traverse", "wheel"):
+        f = root / part / "report.md"
+        if part == "wheel" and not cfg["wheel"]["enabled"]:
+            continue
+        if f.exists():
+            txt = f.read_text()
+            txt = re.sub(r"!\[([^\]]*)\]\(([^)/]+\.png)\)", rf"![\1]({part}/\2)", txt)
+            txt = re.sub(r"^# ", "## ", txt, flags=re.M) if part else txt
+            lines.append(txt)
+    return "\n".join(lines) + "\n"
+
+
+def run_study(cfg: dict, out: Path, force: bool = False, progress=None, command_line: str = "") -> list[dict]:
+    """Run (or resume) the study in `out`; returns what happened to each stage."""
+    say = progress or log.info
+    root = Path(out).absolute()
+    root.mkdir(parents=True, exist_ok=True)
+    cfg = dict(cfg, _command_line=command_line or "linkforge study")
+    write_atomic(root / "study.json", json.dumps({k: v for k, v in cfg.items() if not k.startswith("_")},
+                                                 indent=1) + "\n")
+    t0 = time.time()
+    done = run_stages(root, stages_for(root, cfg, say, fresh=force), force=force, progress=say)
+    say(f"study finished in {time.time() - t0:.0f} s")
+    return done
