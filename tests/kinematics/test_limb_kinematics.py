@@ -24,7 +24,7 @@ SPECS = (
     ("spherical", ()), ("spherical", (("alpha_deg", 140.0),)),
     ("spherical", (("alpha_deg", 40.0), ("beta_deg", 100.0), ("branch", 1))),
 )
-FAST = settings(max_examples=30, deadline=None)
+FAST = settings(max_examples=30, deadline=None, database=None)
 
 
 @functools.lru_cache(maxsize=None)
@@ -71,7 +71,7 @@ def test_ik_then_fk_returns_the_target(spec, seed):
     np.testing.assert_allclose(np.mod(limb.theta1(sol.q), 2 * np.pi), sol.theta1, atol=1e-9)
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=15, deadline=None, database=None)
 @given(specs, seeds)
 def test_every_ik_branch_reaches_the_target(spec, seed):
     limb = limb_of(spec)

@@ -15,7 +15,7 @@ from linkforge.errors import SingularityError
 from linkforge.kinematics import loop as loopmod
 from linkforge.kinematics.loop import closure_residual, dh_rows, singular_mask, solve_loop, theta2_of
 
-FAST = settings(max_examples=60, deadline=None)
+FAST = settings(max_examples=60, deadline=None, database=None)
 
 
 def dh(theta, a, alpha):
@@ -47,7 +47,8 @@ def test_every_solution_closes(loop, t1):
     prod = loop_product(loop, sol.theta)
     direct = np.abs(prod - np.eye(4)).max(axis=(-2, -1))
     assert np.all(direct < 1e-9)
-    np.testing.assert_allclose(sol.residual, closure_residual(loop, sol.theta), atol=1e-12)
+    # both are rounding noise of the same product: agree to the scale of the loop
+    np.testing.assert_allclose(sol.residual, closure_residual(loop, sol.theta), atol=1e-14 * (1 + loop.a + loop.b))
 
 
 @FAST
@@ -90,7 +91,7 @@ def test_the_other_sign_of_K_does_not_close(loop, t1):
     assert np.all(closure_residual(loop, wrong) > 1e-6)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, database=None)
 @given(st.floats(0.02, 1.0), st.floats(0.02, 1.0), input_angles(n=32, margin=0.05))
 def test_planar_limit_of_bennett(a, b, t1):
     """alpha, beta -> 0 with a / sin(alpha) = b / sin(beta) = R -> infinity: the antiparallelogram."""

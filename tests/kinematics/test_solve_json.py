@@ -43,7 +43,7 @@ DESIGNS = [
 angles = st.floats(-359.0, 359.0).filter(lambda d: min(abs(d) % 180.0, 180.0 - abs(d) % 180.0) > 0.01)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, database=None)
 @given(st.sampled_from(DESIGNS), angles)
 def test_solve_json_closes_the_loop_independently(args, angle):
     res = CliRunner().invoke(cli, ["solve", *args, "--input-angle", repr(angle), "--json"])
