@@ -33,7 +33,7 @@ def export_stl(ctx, out: Path) -> list[Path]:
     meshes = {k: p.mesh for k, p in parts.parts.items()}
     st = parts.settings
     plates = layout(meshes, bed=st.bed, spacing=st.plate_spacing)
-    for fname, plate in zip(plate_names(len(plates)), plates):
+    for fname, plate in zip(plate_names(len(plates)), plates, strict=True):
         path = out / "print" / fname
         path.write_bytes(_stl_bytes(plate_mesh(meshes, plate)))
         written.append(path)

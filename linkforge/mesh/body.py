@@ -21,30 +21,38 @@ def hip_points(design: RobotDesign) -> dict[str, np.ndarray]:
 
 
 def hip_module_centres(design: RobotDesign) -> dict[str, np.ndarray]:
-    """Where each hip servo sits inside the frame, its horn on the hip axis at the front (rear) wall."""
+    """Where each hip servo sits inside the frame: centred on the hip axis, its horn at the front
+    (rear) wall."""
     out = {}
     for k, p in hip_points(design).items():
-        sx, sy = np.sign(p[0]), np.sign(p[1])
-        out[k] = p - np.array([sx * (HIP_CLEARANCE + HIP_MODULE_HALF[0]), sy * HIP_MODULE_HALF[1], 0.0])
+        sx = np.sign(p[0])
+        out[k] = p - np.array([sx * (HIP_CLEARANCE + HIP_MODULE_HALF[0]), 0.0, 0.0])
     return out
+
+
+def half_width(design: RobotDesign) -> float:
+    """Half the frame's outer width: the hip servos are centred on the hip axes, inside the walls."""
+    return design.body.width / 2 + HIP_MODULE_HALF[1] + WALL
 
 
 def build_body(design: RobotDesign, st: PartSettings):
     """(front tray, rear tray) solids in the base frame."""
     L, W, H = design.body.length, design.body.width, design.body.height
+    hw = half_width(design)
     xe = L / 2 - HIP_CLEARANCE
     out = []
     for sx in (1.0, -1.0):
         x0, x1 = (0.0005, xe) if sx > 0 else (-xe, -0.0005)
-        outer = S.box(((x1 - x0) / 2, W / 2, H / 2), _t(((x0 + x1) / 2, 0.0, 0.0)))
+        outer = S.box(((x1 - x0) / 2, hw, H / 2), _t(((x0 + x1) / 2, 0.0, 0.0)))
         # open-topped tray: hollow out everything but the floor and the walls
-        inner = S.box(((x1 - x0) / 2 - WALL, W / 2 - WALL, H / 2), _t(((x0 + x1) / 2, 0.0, WALL)))
+        inner = S.box(((x1 - x0) / 2 - WALL, hw - WALL, H / 2), _t(((x0 + x1) / 2, 0.0, WALL)))
         cuts = [inner]
+        xw = x1 if sx > 0 else x0  # the outer end wall, where the hip horns come through
         for sy in (1.0, -1.0):
-            p = np.array([sx * L / 2, sy * W / 2, 0.0])
-            cuts.append(S.cylinder(p, np.array([1.0, 0.0, 0.0]), 0.0075, -0.02, 0.02, st.segments))  # horn passage
+            p = np.array([xw, sy * W / 2, 0.0])
+            cuts.append(S.cylinder(p, np.array([1.0, 0.0, 0.0]), 0.0075, -WALL - 0.001, WALL + 0.001, st.segments))
             for z in (-H / 4, H / 4):  # bolts joining the two trays through the split walls
-                cuts.append(S.cylinder(np.array([0.0, sy * (W / 2 - 0.012), z]), np.array([1.0, 0.0, 0.0]),
+                cuts.append(S.cylinder(np.array([0.0, sy * (hw - 0.012), z]), np.array([1.0, 0.0, 0.0]),
                                        0.0017, -0.01, 0.01, 16))
         out.append(S.difference(outer, cuts))
     return tuple(out)

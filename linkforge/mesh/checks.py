@@ -109,3 +109,31 @@ def check_part(name: str, solid: mf.Manifold, mesh: trimesh.Trimesh) -> None:
         raise MeshError(f"part {name} has inconsistent face winding")
     if not mesh.volume > 0:
         raise MeshError(f"part {name} has volume {mesh.volume:.3g} m^3: it must be positive (outward normals)")
+
+
+THIN_AREA_FRACTION = 0.002  # at most this share of a part's surface may probe thinner than the wall
+
+
+def wall_probe(mesh: trimesh.Trimesh, min_wall: float) -> tuple[float, float]:
+    """Local thickness by rays cast inward from every face centre (degenerate faces skipped):
+    (thinnest probe in m, share of the surface area that probes thinner than min_wall)."""
+    import numpy as np
+
+    area = mesh.area_faces
+    ok = area > 1e-11
+    c = mesh.triangles_center[ok]
+    n = mesh.face_normals[ok]
+    o = c - n * 1e-7
+    loc, ri, _ = mesh.ray.intersects_location(o, -n, multiple_hits=False)
+    d = np.full(len(c), np.inf)
+    d[ri] = np.linalg.norm(loc - o[ri], axis=1)
+    thin = d < min_wall * (1 - 1e-6)
+    return float(d.min()) if len(d) else float("inf"), float(area[ok][thin].sum() / area.sum())
+
+
+def check_wall_probe(name: str, mesh: trimesh.Trimesh, min_wall: float) -> None:
+    dmin, share = wall_probe(mesh, min_wall)
+    if share > THIN_AREA_FRACTION:
+        raise MeshError(
+            f"part {name} has walls thinner than the {min_wall * 1000:.3g} mm minimum over {share:.1%} of its "
+            f"surface (thinnest {dmin * 1000:.3g} mm)")

@@ -11,7 +11,6 @@ import logging
 import math
 
 import manifold3d as mf
-import numpy as np
 
 from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames
 from linkforge.kinematics.loop import singular_mask
@@ -20,8 +19,8 @@ from linkforge.mesh import solids as S
 log = logging.getLogger(__name__)
 
 CONTACT_VOLUME = 1e-11  # m^3 (0.01 mm^3): numerical floor for "intersection volume > 0"
-SWEEP_STEP = math.radians(3.0)  # coarse step of the sweep
-SWEEP_TOL = math.radians(0.05)  # bisection tolerance on the contact angle
+SWEEP_STEP = math.radians(5.0)  # coarse step of the sweep
+SWEEP_TOL = math.radians(0.1)  # bisection tolerance on the contact angle
 SINGULAR_MARGIN = math.radians(1.0)  # the sweep stops this close to a flat loop
 
 
@@ -53,14 +52,19 @@ def place_links(limb: CoaxialLimb, solids: dict[str, mf.Manifold], theta1: float
     return {k: S.place(solids[k], fr[k]) for k in LINKS}
 
 
-def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold]) -> tuple[float, float, dict]:
-    """(theta1_min, theta1_max) around home where no two links touch, with what stops each end."""
+def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold],
+                  coarse: dict[str, mf.Manifold] | None = None) -> tuple[float, float, dict]:
+    """(theta1_min, theta1_max) around home where no two links touch, with what stops each end.
+
+    `coarse` (the same links with fewer facets) drives the sweep and the bisection; each end is
+    then confirmed on the printed solids, stepping back by SWEEP_TOL until they are free."""
     home = limb.home[0]
+    sweep = coarse or solids
     lo_bound = math.floor(home / math.pi) * math.pi + SINGULAR_MARGIN
     hi_bound = lo_bound + math.pi - 2 * SINGULAR_MARGIN
 
-    def hit(t):
-        return first_contact(place_links(limb, solids, t))
+    def hit(t, which=None):
+        return first_contact(place_links(limb, which or sweep, t))
 
     stops = {}
     ends = []
@@ -89,6 +93,10 @@ def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold]) -> tuple[fl
                 else:
                     b, contact = m, c
             free = a
+            for _ in range(50):
+                if hit(free, solids) is None:
+                    break
+                free -= direction * SWEEP_TOL
             stops["min" if direction < 0 else "max"] = {"contact": f"{contact[0]}-{contact[1]}",
                                                         "theta1_deg": math.degrees(b)}
         else:

@@ -47,9 +47,12 @@ def pulley_profile(teeth: int, segments: int) -> tuple[mf.CrossSection, float]:
     """GT2 pulley outline: a circle at the belt's outer diameter with a round groove per tooth."""
     r_pitch = teeth * GT2_PITCH / (2 * math.pi)
     r_out = r_pitch - 0.000254
-    disc = mf.CrossSection.circle(r_out, max(segments, 2 * teeth))
-    groove = mf.CrossSection.circle(0.00055, 8)
-    cuts = [groove.translate((r_out * math.cos(2 * math.pi * i / teeth), r_out * math.sin(2 * math.pi * i / teeth)))
+    disc = mf.CrossSection.circle(r_out, max(segments, 4 * teeth))
+    # groove centres just outside the rim, so that the lands between grooves meet the rim at
+    # obtuse corners (no knife edges thinner than the material's minimum wall)
+    groove = mf.CrossSection.circle(0.0006, 12)
+    rc = r_out + 0.0002
+    cuts = [groove.translate((rc * math.cos(2 * math.pi * i / teeth), rc * math.sin(2 * math.pi * i / teeth)))
             for i in range(teeth)]
     return disc - mf.CrossSection.batch_boolean(cuts, mf.OpType.Add), r_out
 
@@ -95,7 +98,14 @@ def _toe(design: RobotDesign, st: PartSettings, p3, normal, foot):
         # The flange is normal to the wheel axis, the z axis of link 2's frame (the foot frame).
         q = foot
         ax = np.array([0.0, 0.0, 1.0])
-        solids.append(S.straight_bar(p3, q, normal, W, T))
+        # the bar's layer is tilted against the flange (Bennett): a convex blend joins them so that
+        # no knife-edge wedges form where the two plates cross
+        q1 = foot - (FLANGE_RADIUS + 0.004) * d
+        solids.append(S.straight_bar(p3, q1 - 0.002 * d, normal, W, T))
+        piece = S.straight_bar(q1 - 0.004 * d, q1, normal, W, T)
+        pad = S.straight_bar(q1, q1 + 0.006 * d, ax, W, T)
+        solids.append(mf.Manifold.batch_hull([piece, pad]))
+        solids.append(S.straight_bar(q1, q, ax, W, T))
         solids.append(S.cylinder(q, ax, FLANGE_RADIUS, -T / 2, T / 2, st.segments))
         cuts.append(S.cylinder(q, ax, 0.0045, -T, T, st.segments))
         perp = S.any_perpendicular(ax)
@@ -107,7 +117,7 @@ def _toe(design: RobotDesign, st: PartSettings, p3, normal, foot):
     q = foot - st.toe_length * d
     solids.append(S.straight_bar(p3, q, normal, W, T))
     c0 = foot - st.cap_seat_length * d
-    solids.append(S.cylinder(q, d, st.toe_radius, -T / 2 + 0.0, float(np.dot(c0 - q, d)), st.segments))
+    solids.append(S.cylinder(q, d, st.toe_radius, -T / 2, float(np.dot(c0 - q, d)), st.segments))
     solids.append(S.cylinder(c0, d, st.cap_seat_radius, 0.0, st.cap_seat_length, st.segments))
     return solids, cuts, [(p3, foot)], foot
 
@@ -124,19 +134,13 @@ def _skew_links(design: RobotDesign, axes: dict, st: PartSettings) -> dict[str, 
         d = S.unit(pB - pA)
         twist = math.atan2(float(np.dot(np.cross(uA, uB), d)), float(np.dot(uA, uB)))
         length = float(np.linalg.norm(pB - pA))
-        # untwisted stubs under the bosses (and pulleys) keep each end inside its own layer, so
-        # a neighbour turning about that joint cannot touch it there; the twist happens between
-        stub_a = _stub(st, LOOP_JOINTS[name][0], length)
-        stub_b = _stub(st, LOOP_JOINTS[name][1], length)
-        if stub_a + stub_b > 0.8 * length:
-            stub_a = stub_b = 0.0
-        mid = length - stub_a - stub_b
-        uA_t = _rotate_about(uA, d, 0.0)
-        solids = [S.twisted_bar(pA + stub_a * d, d, uA_t, mid, twist, W, T, h)]
-        if stub_a > 0:
-            solids.append(S.twisted_bar(pA, d, uA, stub_a + 1e-4, 0.0, W, T, h))
-        if stub_b > 0:
-            solids.append(S.twisted_bar(pB - (stub_b + 1e-4) * d, d, uB, stub_b + 1e-4, 0.0, W, T, h))
+        # flat ends under the bosses (and pulleys) keep each end inside its own layer, so that a
+        # neighbour turning about that joint cannot touch it there; the bar twists in between
+        flat_a = _stub(st, LOOP_JOINTS[name][0])
+        flat_b = _stub(st, LOOP_JOINTS[name][1])
+        if flat_a + flat_b > 0.8 * length:
+            flat_a = flat_b = 0.0
+        solids = [S.scissor_bar(pA, d, uA, length, twist, W, T, h, flat_a, flat_b)]
         cuts, ends = [], []
         for (p, u, j) in ((pA, uA, LOOP_JOINTS[name][0]), (pB, uB, LOOP_JOINTS[name][1])):
             pul = prof if j == "j1" else None
@@ -158,7 +162,7 @@ def _skew_links(design: RobotDesign, axes: dict, st: PartSettings) -> dict[str, 
     return out
 
 
-def _stub(st: PartSettings, joint: str, length: float) -> float:
+def _stub(st: PartSettings, joint: str) -> float:
     r = st.boss_diameter / 2
     if joint == "j1":
         r = max(r, st.pulley_teeth * GT2_PITCH / (2 * math.pi))
@@ -216,7 +220,7 @@ def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: di
     rays = ray_signs(axes)
     prof = pulley_profile(st.pulley_teeth, st.segments)
     out = {}
-    for name, (pA, zA, pB, zB) in axes.items():
+    for name, (pA, zA, _pB, zB) in axes.items():
         rA, rB = rays[name]
         uA, uB = rA * zA, rB * zB
         r = sphere_radius(design, st, SPHERE_LAYER[name])
@@ -237,7 +241,7 @@ def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: di
         # chord segments of the arc, for capsules
         k = max(2, int(math.ceil(math.degrees(ang) / 30.0)))
         pts = [centre + r * (math.cos(t) * uA + math.sin(t) * S.unit(np.cross(n, uA))) for t in np.linspace(0, ang, k + 1)]
-        segs = list(zip(pts[:-1], pts[1:]))
+        segs = list(zip(pts[:-1], pts[1:], strict=True))
         foot = None
         if name == "link2":
             foot_pt = np.array([design.limb.foot_ext, 0.0, 0.0])

@@ -15,16 +15,16 @@ def from_mesh(mesh: trimesh.Trimesh, density: float) -> MassProps:
     return MassProps(vol * density, np.asarray(mp["center_mass"], float), np.asarray(mp["inertia"], float) * density)
 
 
-def _rotate(I: np.ndarray, R: np.ndarray) -> np.ndarray:
-    return R @ I @ R.T
+def _rotate(inertia: np.ndarray, R: np.ndarray) -> np.ndarray:
+    return R @ inertia @ R.T
 
 
 def box(mass: float, half, T: np.ndarray | None = None) -> MassProps:
     """Solid box of half-extents `half` at pose T."""
     a, b, c = 2 * np.asarray(half, float)
-    I = mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+    inertia = mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
     T = np.eye(4) if T is None else T
-    return MassProps(mass, T[:3, 3].copy(), _rotate(I, T[:3, :3]))
+    return MassProps(mass, T[:3, 3].copy(), _rotate(inertia, T[:3, :3]))
 
 
 def cylinder(mass: float, radius: float, length: float, centre, axis, inner: float = 0.0) -> MassProps:
@@ -33,18 +33,18 @@ def cylinder(mass: float, radius: float, length: float, centre, axis, inner: flo
     r2 = radius * radius + inner * inner
     Ia = 0.5 * mass * r2
     It = mass * (3 * r2 + length * length) / 12.0
-    I = It * np.eye(3) + (Ia - It) * np.outer(axis, axis)
-    return MassProps(mass, np.asarray(centre, float).copy(), I)
+    inertia = It * np.eye(3) + (Ia - It) * np.outer(axis, axis)
+    return MassProps(mass, np.asarray(centre, float).copy(), inertia)
 
 
 def combine(items: list[MassProps]) -> MassProps:
     m = sum(p.mass for p in items)
     com = sum(p.mass * p.com for p in items) / m
-    I = np.zeros((3, 3))
+    inertia = np.zeros((3, 3))
     for p in items:
         d = p.com - com
-        I += p.inertia + p.mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
-    return MassProps(m, com, 0.5 * (I + I.T))
+        inertia += p.inertia + p.mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+    return MassProps(m, com, 0.5 * (inertia + inertia.T))
 
 
 def transform(p: MassProps, T: np.ndarray) -> MassProps:

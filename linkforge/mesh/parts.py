@@ -4,8 +4,7 @@
 from __future__ import annotations
 
 import logging
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import manifold3d as mf
@@ -21,7 +20,7 @@ from linkforge.mesh import primitives as P
 from linkforge.mesh import solids as S
 from linkforge.mesh.body import HIP_MODULE_HALF, build_body, hip_module_centres, hip_points
 from linkforge.mesh.bom import LIMBS, bill_of_hardware, material_row
-from linkforge.mesh.checks import check_design, check_part, check_walls, feature_walls
+from linkforge.mesh.checks import check_design, check_part, check_wall_probe, check_walls
 from linkforge.mesh.contact import CONTACT_VOLUME, contact_range, first_contact, intersection_volume
 from linkforge.mesh.errors import InterferenceError
 from linkforge.mesh.hip import build_hip
@@ -98,16 +97,19 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
 
     meshes = {k: S.to_trimesh(v) for k, v in solids.items()}
     body_meshes = {"body_front": S.to_trimesh(front), "body_rear": S.to_trimesh(rear)}
-    for k in solids:
-        check_part(k, solids[k], meshes[k])
-    check_part("body_front", front, body_meshes["body_front"])
-    check_part("body_rear", rear, body_meshes["body_rear"])
+    wall = MATERIALS[design.material].min_wall
+    for k, sol, m in [(k, solids[k], meshes[k]) for k in solids] + [
+            ("body_front", front, body_meshes["body_front"]), ("body_rear", rear, body_meshes["body_rear"])]:
+        check_part(k, sol, m)
+        check_wall_probe(k, m, wall)
 
     frames = {}
     if design.limb.wheel:
         frames["wheel"] = wheel_pose(design, st)
     _check_home(design, limb, solids, home, front, rear, frames)
-    t_lo, t_hi, stops = contact_range(limb, {k: solids[k] for k in LINKS})
+    coarse_st = replace(st, segments=max(12, st.segments // 2))
+    coarse = build_links(design, axes, coarse_st, home)
+    t_lo, t_hi, stops = contact_range(limb, {k: solids[k] for k in LINKS}, {k: coarse[k].solid for k in LINKS})
     lim = limb.default_limits()
     th_home = limb.home[0]
     joint_limits = {
@@ -269,16 +271,12 @@ def _collisions(design, st, mode, links, meshes, body_meshes, mod_c, mod_half, c
             shapes.append(P.sphere(links[k].foot, st.toe_radius))
         out[k] = shapes
     out["hip"] = [P.oriented_box(meshes["hip"]), P.box(mod_c, mod_half)]
-    L, W, H = design.body.length, design.body.width, design.body.height
-    from linkforge.mesh.body import HIP_CLEARANCE
+    L, H = design.body.length, design.body.height
+    from linkforge.mesh.body import HIP_CLEARANCE, half_width
 
-    out["base"] = [P.box(np.zeros(3), (L / 2 - HIP_CLEARANCE, W / 2, H / 2))]
+    out["base"] = [P.box(np.zeros(3), (L / 2 - HIP_CLEARANCE, half_width(design), H / 2))]
     if design.limb.wheel:
         r_w = design.limb.wheel_radius
         cyl = trimesh.creation.cylinder(radius=r_w, height=st.wheel_width, sections=32)
         out["wheel"] = [CollisionShape("mesh", np.eye(4), (), cyl)]
     return out
-
-
-def _unused():  # pragma: no cover - keeps linters quiet about names used only in type hints
-    return feature_walls, math

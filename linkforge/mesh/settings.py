@@ -20,7 +20,7 @@ class PartSettings:
     layer_gap: float = 0.0005  # m, axial clearance between two stacked links
     bore_clearance: float = 0.0002  # m, radial clearance of the bolt bore over the shoulder
     seat_clearance: float = 0.00005  # m, radial press-fit allowance of the bearing seat
-    toe_radius: float = 0.007  # m, toe extrusion radius
+    toe_radius: float = 0.006  # m, toe extrusion radius (not equal to half the bar width: no tangent faces)
     toe_length: float = 0.012  # m, toe extrusion length (to the foot point)
     cap_seat_radius: float = 0.0045  # m, spigot the rubber cap is pushed onto
     cap_seat_length: float = 0.008  # m

@@ -86,6 +86,37 @@ def twisted_bar(p0, direction, normal0, length: float, twist: float, width: floa
     return place(mf.Manifold.extrude(sec, length, n_divisions=ndiv, twist_degrees=math.degrees(twist)), T)
 
 
+def smoothstep(x):
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def scissor_bar(p0, direction, normal0, length: float, twist: float, width: float, thickness: float,
+                offset: float, flat0: float, flat1: float, step: float = 0.002) -> mf.Manifold:
+    """One-piece scissor bar: flat (untwisted) for `flat0` at the start and `flat1` at the end,
+    turning smoothly by `twist` in between (see twisted_bar for the other arguments)."""
+    d = unit(direction)
+    n0 = unit(np.asarray(normal0, float) - np.dot(normal0, d) * d)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = np.cross(n0, d), n0, d, p0
+    sec = rect(-width / 2, width / 2, offset - thickness / 2, offset + thickness / 2)
+    if abs(twist) < 1e-12:
+        return place(mf.Manifold.extrude(sec, length), T)
+    ndiv = max(4, int(math.ceil(length / step)))
+    bar = mf.Manifold.extrude(sec, length, n_divisions=ndiv)
+    ramp = max(length - flat0 - flat1, 1e-9)
+
+    def warp(v):
+        v = np.array(v, dtype=float, copy=True)
+        a = twist * smoothstep((v[:, 2] - flat0) / ramp)
+        c, s = np.cos(a), np.sin(a)
+        x, y = v[:, 0].copy(), v[:, 1].copy()
+        v[:, 0], v[:, 1] = c * x - s * y, s * x + c * y
+        return v
+
+    return place(bar.warp_batch(warp), T)
+
+
 def arc_bar(centre, axis, start, angle: float, radius: float, width: float, thickness: float,
             segments: int) -> mf.Manifold:
     """Bar bent along a circle about `axis` through `centre`: from direction `start` turning by
