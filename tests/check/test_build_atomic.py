@@ -1,0 +1,74 @@
+"""`linkforge build` writes atomically: a killed or refused build leaves no directory behind and an
+existing directory is replaced only with --force."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+ARGS = ["--type", "bennett", "--formats", "mjcf,open-chain"]
+
+
+def _cmd(out, *extra):
+    return [sys.executable, "-m", "linkforge.cli", "build", *ARGS, "--out", str(out), *extra]
+
+
+def _leftovers(parent, name):
+    return sorted(p.name for p in parent.iterdir() if name in p.name)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
+def test_killed_midway_leaves_no_directory(tmp_path, sig):
+    out = tmp_path / "robot"
+    killed = False
+    for _ in range(3):  # the build may win the race; try again
+        proc = subprocess.Popen(_cmd(out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for line in proc.stderr:
+            if "writing" in line:  # inside the temporary directory now
+                proc.send_signal(sig)
+                killed = True
+                break
+        rc = proc.wait(timeout=120)
+        if killed and rc != 0:
+            break
+        killed = False
+        import shutil
+
+        shutil.rmtree(out, ignore_errors=True)
+    assert killed, "the build finished before it could be interrupted"
+    assert not out.exists()
+    left = _leftovers(tmp_path, "robot")
+    if sig == signal.SIGINT:
+        assert rc == 130
+        assert left == [], left  # KeyboardInterrupt cleans the temporary directory up
+    else:
+        # SIGKILL cannot be caught: only hidden temporary siblings may remain, never `out`
+        assert all(n.startswith(".robot.tmp-") for n in left), left
+
+
+def test_refused_build_leaves_nothing(tmp_path):
+    out = tmp_path / "robot"
+    r = subprocess.run([sys.executable, "-m", "linkforge.cli", "build", "--type", "bennett", "--a", "0.02",
+                        "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2
+    assert r.stderr.startswith("linkforge: error:") and len(r.stderr.strip().splitlines()) == 1
+    assert _leftovers(tmp_path, "robot") == []
+
+
+def test_existing_directory_needs_force(tmp_path):
+    out = tmp_path / "robot"
+    out.mkdir()
+    (out / "keep.txt").write_text("user data")
+    r = subprocess.run(_cmd(out), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "--force" in r.stderr
+    assert sorted(os.listdir(out)) == ["keep.txt"]
+    t0 = time.time()
+    r = subprocess.run(_cmd(out, "--force"), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert not (out / "keep.txt").exists()
+    assert (out / "mjcf" / "robot.xml").is_file() and (out / "open_chain" / "mapping.json").is_file()
+    assert (out / "manifest.json").stat().st_mtime >= t0 - 1
+    assert _leftovers(tmp_path, "robot") == ["robot"]
