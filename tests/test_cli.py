@@ -165,10 +165,11 @@ def test_ik_refuses_bad_designs(opts, needles):
 
 @pytest.mark.parametrize("opts,needles", DESIGN_ERRORS, ids=lambda v: " ".join(v) if isinstance(v[0], str) and v[0].startswith("--") else None)
 def test_build_refuses_bad_designs_and_touches_nothing(tmp_path, opts, needles):
-    out = tmp_path / "out"
-    res = run("build", *opts, "--out", str(out))
+    deep = tmp_path / "new" / "out"
+    res = run("build", *opts, "--out", str(deep))
     assert_one_line_error(res, *needles)
-    assert not out.exists()
+    assert not (tmp_path / "new").exists()  # not even the parent
+    out = tmp_path / "out"
     # an existing output directory is not changed, even with --force
     out.mkdir()
     (out / "keep.txt").write_text("mine")
