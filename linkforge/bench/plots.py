@@ -84,12 +84,26 @@ def plot_trajectories(results: dict, path: Path) -> Path:
     return path
 
 
+def _profile(course: dict, x: np.ndarray) -> np.ndarray:
+    from linkforge.bench.course import Block, CourseSpec
+
+    spec = CourseSpec(blocks=tuple(Block(**b) for b in course["blocks"]))
+    return spec.profile(x)
+
+
 def _plot_curve(results: dict, key: str, ylabel: str, title: str, path: Path) -> Path:
     plt = _plt()
     limbs, directions = _runs(results)
     course = results["course"]
-    fig, axes = plt.subplots(1, len(directions), figsize=(6.5 * len(directions), 3.6), squeeze=False)
+    fig, axes = plt.subplots(2, len(directions), figsize=(6.5 * len(directions), 4.4), squeeze=False,
+                             gridspec_kw={"height_ratios": [4, 1]}, sharex="col")
+    xs = np.linspace(course["edges"][0], course["edges"][-1], 481)
     for j, direction in enumerate(directions):
+        pa = axes[1][j]
+        pa.fill_between(xs, 0, _profile(course, xs), color="#b39b72", lw=0)
+        pa.set_ylabel("ground (m)", fontsize=8)
+        pa.set_xlabel("distance along the course (m)")
+        pa.set_xlim(course["edges"][0], course["edges"][-1])
         ax = axes[0][j]
         _shade_blocks(ax, course)
         for limb in limbs:
@@ -103,7 +117,6 @@ def _plot_curve(results: dict, key: str, ylabel: str, title: str, path: Path) ->
             hi = np.asarray([np.nan if v is None else v for v in c[key]["hi"]], dtype=float)
             ax.plot(x, m, color=_color(limb), lw=1.5, label=limb)
             ax.fill_between(x, lo, hi, color=_color(limb), alpha=0.2, lw=0)
-        ax.set_xlabel("distance along the course (m)")
         ax.set_ylabel(ylabel)
         ax.set_title(f"{direction}", fontsize=9)
         ax.set_xlim(course["edges"][0], course["edges"][-1])
