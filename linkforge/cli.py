@@ -34,6 +34,16 @@ def fail(message: str) -> "NoReturn":  # noqa: F821
     sys.exit(2)
 
 
+def _unavailable(name: str, exc: Exception) -> click.Command:
+    """A stand-in for a command whose backend is missing: listed in --help, fails in one line."""
+
+    def run(**_):
+        raise LinkforgeError(f"command {name!r} is unavailable: {exc}")
+
+    return click.Command(name, callback=run, help=f"(unavailable: {exc})",
+                         context_settings={"ignore_unknown_options": True, "allow_extra_args": True})
+
+
 class LinkforgeGroup(click.Group):
     """A group whose every error is one stderr line with exit code 2 (never a traceback)."""
 
@@ -46,7 +56,7 @@ class LinkforgeGroup(click.Group):
             try:
                 return getattr(importlib.import_module(mod), attr)
             except ImportError as exc:
-                fail(f"command {name!r} is unavailable: {exc}")
+                return _unavailable(name, exc)
         return super().get_command(ctx, name)
 
     def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
