@@ -120,7 +120,9 @@ def _body(parent: ET.Element, model: RobotModel, name: str, T: np.ndarray, csite
                                   i.inertia[0, 1], i.inertia[0, 2], i.inertia[1, 2]]))
     for g in b.visuals:
         _geom(el, g, "visual")
-    bits = _bits(model, b.leg)
+    # a single limb's bodies carry no leg name: they form the model's only leg
+    leg = b.leg if b.leg is not None or b.part in ("base", "mount") else model.legs[0].name
+    bits = _bits(model, leg)
     for g in b.collisions:
         _geom(el, g, "foot" if g.role in ("foot", "wheel") else "collision", bits)
     for s in model.sites:

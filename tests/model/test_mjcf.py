@@ -140,3 +140,17 @@ def test_loads_into_a_heightfield_scene(written):
         m = scene.compile()
     assert m.nu == 12 and m.neq == 8 and m.nmesh > 0
     assert _name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, 0) == "FL_hip"
+
+
+def test_single_limb_on_a_fixed_mount(tmp_path):
+    from linkforge.model import build_limb
+    from tests.model._models import design_for, parts_for
+
+    write_mjcf(build_limb(design_for("planar"), parts_for("planar")), tmp_path)
+    m = mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml"))
+    assert (m.nq, m.nv, m.nu, m.neq) == (5, 5, 3, 2)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    assert _closure(m, d) < 1e-9
+    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+    assert all(floor in (c.geom1, c.geom2) for c in d.contact[: d.ncon])
