@@ -41,12 +41,14 @@ def bench():
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the simulation and the rough surface.")
 @click.option("--time-limit", type=float, default=60.0, show_default=True,
               help="Seconds a robot has to finish the 24 m course.")
+@click.option("--stall-time", type=float, default=20.0, show_default=True,
+              help="A robot gaining < 0.25 m in this many seconds is stuck and stops (0: never).")
 @click.option("--speed", "command_speed", type=float, default=1.0, show_default=True, help="Commanded speed, m/s.")
 @click.option("--device", default="cpu", show_default=True, help="Torch device of the env and policy.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("bench/traverse"), show_default=True,
               help="Output directory (written atomically).")
 @click.option("--force", is_flag=True, help="Replace an existing output directory.")
-def traverse(limbs, policies, robots, direction, seed, time_limit, command_speed, device, out, force):
+def traverse(limbs, policies, robots, direction, seed, time_limit, stall_time, command_speed, device, out, force):
     """The paper's traverse course: flat, flat, slope, rough slope (4 x 6 m), commanded 1 m/s.
 
     Writes results.json, results.csv, trajectories.png, speed.png, cot.png and report.md.
@@ -61,7 +63,7 @@ def traverse(limbs, policies, robots, direction, seed, time_limit, command_speed
     res = run_traverse(limbs=parse_limbs(limbs), policies=parse_policy_args(policies), robots=robots,
                        directions=parse_directions(direction), seed=seed, out=out, time_limit=time_limit,
                        command_speed=command_speed, force=force, device=device, command_line=_command_line(),
-                       progress=_say)
+                       progress=_say, stall_time=stall_time)
     _summary(res, out)
 
 

@@ -57,8 +57,9 @@ def model_mass(env) -> float:
 
 
 def rollout(policy_path: Path, terrain, command, robots: int, duration: float, seed: int = 0,
-            limb: str | None = None, device: str = "cpu", stop=None, cache_dir=None) -> dict:
-    """Step `robots` robots for `duration` seconds (or until `stop(pos, done)` says all are done).
+            limb: str | None = None, device: str = "cpu", stop=None, cache_dir=None, on_env=None) -> dict:
+    """Step `robots` robots for `duration` seconds, or until every robot was terminated or marked
+    done by `stop(pos)` (called after each step with the (N, 3) base positions).
 
     Returns pos (T + 1, N, 3), energy_steps (T, N) (J, from the env's per-physics-step sum of
     |tau qdot| dt over all motors), terminated (T, N), dt, mass, limb, wall_s, unstable.
@@ -73,6 +74,8 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
     cfg = bench_config(cfg, robots, seed, duration, command, device)
     t0 = time.time()
     env = LinkforgeEnv(cfg, terrain=terrain, cache_dir=cache_dir)
+    if on_env is not None:
+        on_env(env)
     try:
         T = int(math.ceil(duration / env.dt))
         N = env.num_envs
@@ -111,21 +114,33 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
 
 
 def run_course(policy_path: Path, *, limb: str, spec, direction: str, robots: int, seed: int, time_limit: float,
-               command_speed: float = 1.0, device: str = "cpu", cache_dir=None) -> dict:
-    """One (limb, direction) trial on the traverse course; stops once every robot finished or fell."""
+               command_speed: float = 1.0, device: str = "cpu", cache_dir=None, stall_time: float = 20.0) -> dict:
+    """One (limb, direction) trial on the traverse course.
+
+    The trial ends once every robot finished, fell, or stalled: a robot that gained less than 0.25 m
+    along the course in the last `stall_time` seconds is stuck (it cannot finish in the time limit
+    at any useful speed) and stops counting; it is a failure like a timeout.
+    """
     from linkforge.bench.course import build_course, to_terrain
     from linkforge.bench.records import course_frame
 
     course = build_course(spec)
     terrain = to_terrain(course, direction)
     command = (command_speed, 0.0, 0.0) if direction == "forward" else (0.0, command_speed, 0.0)
+    state = {"step": 0, "best": np.zeros(robots), "since": np.zeros(robots, dtype=int)}
 
-    def finished(p):
+    def finished_or_stalled(p):
         s, _ = course_frame(p[:, :2], direction)
-        return s >= spec.length
+        state["step"] += 1
+        gained = s > state["best"] + 0.25
+        state["best"] = np.where(gained, s, state["best"])
+        state["since"] = np.where(gained, state["step"], state["since"])
+        stalled = (state["step"] - state["since"]) * dt_holder[0] > stall_time if stall_time > 0 else False
+        return (s >= spec.length) | stalled
 
+    dt_holder = [0.02]
     out = rollout(policy_path, terrain, command, robots, time_limit, seed=seed, limb=limb, device=device,
-                  stop=finished, cache_dir=cache_dir)
+                  stop=finished_or_stalled, cache_dir=cache_dir, on_env=lambda env: dt_holder.__setitem__(0, env.dt))
     out["start_xy"] = (0.0, 0.0)
     log.info("%s %s: %d steps in %.1f s", limb, direction, len(out["energy_steps"]), out["wall_s"])
     return out

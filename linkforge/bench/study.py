@@ -45,7 +45,8 @@ PRESETS: dict = {
             "overrides": {},  # merged into every limb's rl config (linkforge.rl.config sections)
             "limb": {},  # per-limb overrides, e.g. {"planar": {"rewards": {...}}}
         },
-        "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0},
+        "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
+                     "stall_time": 20.0},
         "wheel": {"enabled": False, "terrain": "rough", "iterations": 300, "robots": 10, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -63,7 +64,8 @@ PRESETS: dict = {
                                       "proportions": [0.1, 0.1, 0.35, 0.25, 0.2]}},
             "limb": {},
         },
-        "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0},
+        "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
+                     "stall_time": 20.0},
         "wheel": {"enabled": True, "terrain": "rough", "iterations": 1500, "robots": 30, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -212,7 +214,8 @@ def _traverse_stage(root: Path, cfg: dict) -> Stage:
         run_traverse(limbs=list(cfg["limbs"]), policies={k: root / v for k, v in pols.items()},
                      robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
                      out=root / "traverse", time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
-                     force=True, command_line=cfg.get("_command_line", "linkforge study"),
+                     stall_time=float(tv.get("stall_time", 20.0)), force=True,
+                     command_line=cfg.get("_command_line", "linkforge study"),
                      cache_dir=root / "cache")
 
     return Stage("traverse", inputs, ["traverse/results.json", "traverse/report.md"], run)

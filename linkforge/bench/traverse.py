@@ -125,6 +125,7 @@ def run_traverse(
     command_line: str = "",
     progress: Callable[[str], None] | None = None,
     cache_dir: Path | None = None,
+    stall_time: float = 20.0,
 ) -> dict:
     """Run the benchmark and write its outputs into `out`; returns the results document."""
     from linkforge.bench.rollout import run_course
@@ -136,6 +137,8 @@ def run_traverse(
         raise BenchError(f"robots = {robots!r} is invalid: it must be an integer >= 1")
     if not (time_limit > 0):
         raise BenchError(f"time-limit = {time_limit!r} s is invalid: it must be > 0 s")
+    if not (stall_time >= 0):
+        raise BenchError(f"stall-time = {stall_time!r} s is invalid: it must be >= 0 s (0: never)")
     if not (0 < command_speed <= 2.0):
         raise BenchError(f"command speed = {command_speed!r} m/s is invalid: it must lie in (0, 2] m/s")
     for d in directions:
@@ -152,7 +155,7 @@ def run_traverse(
             say(f"{limb} {d}: {robots} robots, up to {time_limit:g} s")
             raw = run_course(pol[limb], limb=limb, spec=spec, direction=d, robots=robots, seed=seed,
                              time_limit=time_limit, command_speed=command_speed, device=device,
-                             cache_dir=cache_dir)
+                             cache_dir=cache_dir, stall_time=stall_time)
             run = measure_run(limb=limb, direction=d, policy=str(pol[limb]), mass=raw["mass"], dt=raw["dt"],
                               edges=spec.edges, block_names=spec.block_names, pos=raw["pos"],
                               energy_steps=raw["energy_steps"], terminated=raw["terminated"],
@@ -166,7 +169,7 @@ def run_traverse(
     results = {
         "course": course_doc(spec),
         "meta": {"command_speed": command_speed, "robots": robots, "time_limit": time_limit, "seed": seed,
-                 "directions": list(directions), "limbs": limbs, "command": command_line or "run_traverse()",
+                 "stall_time": stall_time, "directions": list(directions), "limbs": limbs, "command": command_line or "run_traverse()",
                  "linkforge_version": __version__, "wall_time_s": time.time() - t0,
                  "machine": f"{platform.machine()} {platform.system()}, {_cpus()} CPU cores, device {device}"},
         "runs": runs,
