@@ -142,6 +142,9 @@ def robot_xml(model: RobotModel, meshdir: str = "assets") -> ET.Element:
     """The robot's MJCF element tree (no floor, no light, no keyframe)."""
     root = ET.Element("mujoco", model=model.name)
     ET.SubElement(root, "compiler", angle="radian", meshdir=meshdir, autolimits="true")
+    root.append(ET.Comment(
+        " Euler, not implicitfast: MuJoCo's implicit integrators let the loop-closure equalities drift"
+        " (a driven sweep at dt 0.005 s: worst closure 1.1e-3 m implicitfast, 1.5e-4 m Euler). "))
     ET.SubElement(root, "option", timestep=f"{TIMESTEP:g}", integrator="Euler")
     _defaults_block(root)
     if model.meshes:

@@ -7,6 +7,9 @@ and the loop is closed there. Right limbs are mirrored (linkforge.model.mirror).
     mount -hip(x)-> hip -motor_a(z)-> link4 -j4(z)-> link3
                         -motor_b(z)-> link1 -j2(z)-> link2 [-wheel(z)-> wheel]
     closure j3: link2 <-> link3 (the loop's cut joint)
+
+The wheel's frame is the parts' (`parts.frames["wheel"]`, in link2's frame: origin at the wheel
+centre, z along its axis), or at the foot with z lateral when the parts give none.
 """
 
 from __future__ import annotations
@@ -28,10 +31,11 @@ KP = 20.0  # N m / rad
 KD = 0.5  # N m s / rad
 # Wheel: velocity control with this gain (N m s / rad).
 WHEEL_KV = 0.5
-# Joint dissipation and reflected inertia. The Dynamixel XM430/XW540 are geared about 200:1-350:1;
-# their rotor inertia is not published, so the armature is a numerical choice: small against the
-# links' own inertia about the motor axis (about 1e-4 kg m^2) yet enough to keep the light links
-# and the loop-closure equality stable at the legged_gym step (dt 0.005 s).
+# Joint dissipation and reflected inertia. The XM430-W210 is geared 212.6:1 (ROBOTIS e-manual); its
+# coreless motor's rotor inertia is not published: taking about 1 g cm^2 (its size class) gives
+# 1e-7 kg m^2 x 212.6^2 = 0.0045 kg m^2 at the output. The armature also keeps the light links and
+# the loop-closure equality stable at the legged_gym step (dt 0.005 s): with a tenth of it the
+# closure error of a driven sweep grew about 5x.
 MOTOR_ARMATURE = 0.005  # kg m^2, actuated joints
 MOTOR_DAMPING = 0.02  # N m s / rad, actuated joints (bearing and gear losses)
 PASSIVE_DAMPING = 0.002  # N m s / rad, loop joints j2, j4 (ball bearings)

@@ -203,6 +203,6 @@ def mapping_doc(model: RobotModel, samples: int = 181) -> dict:
         "lumped": {k: v for k, v in LUMPED.items()},
         "table": {
             "columns": ["knee", "qB_minus_qA", "dknee_d(qB_minus_qA)"],
-            "rows": [[float(a), float(b), float(g)] for a, b, g in zip(knee, d, dth2)],
+            "rows": [[float(a), float(b), float(g)] for a, b, g in zip(knee, d, dth2, strict=True)],
         },
     }
