@@ -28,8 +28,9 @@ def bench_config(cfg: dict, robots: int, seed: int, duration: float, command, de
     c["env"]["num_envs"] = int(robots)
     c["env"]["seed"] = int(seed)
     c["env"]["episode_length_s"] = float(duration) + 10.0  # never time out inside a trial
-    if device != "cpu":
-        c["env"]["device"] = device
+    # native MuJoCo on the CPU, MuJoCo Warp on a GPU, whatever the policy was trained on
+    c["env"]["backend"] = "mujoco" if device == "cpu" else "warp"
+    c["env"]["device"] = device
     c["terrain"]["spawn_radius"] = 0.0
     c["terrain"]["curriculum"] = False
     c["init"]["yaw_range"] = 0.0

@@ -123,6 +123,8 @@ def run_wheel(policy=None, terrains=TERRAINS, commands=tuple(COMMANDS), robots: 
     if not (duration > 0 and 0 < command_speed <= 2.0):
         raise BenchError(f"duration = {duration!r} s and speed = {command_speed!r} m/s must be > 0 (speed <= 2)")
     policy = Path(policy) if policy is not None else shipped_policy("bennett-wheel")
+    if not policy.exists():
+        raise BenchError(f"policy = {str(policy)!r} does not exist")
     out = Path(out)
     if out.exists() and not force:
         raise BenchError(f"out = {str(out)!r} already exists: pass --force to replace it")
