@@ -154,3 +154,24 @@ def test_single_limb_on_a_fixed_mount(tmp_path):
     assert _closure(m, d) < 1e-9
     floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
     assert all(floor in (c.geom1, c.geom2) for c in d.contact[: d.ncon])
+
+
+def test_mesh_collision_mode(tmp_path):
+    """--collision mesh: collision geoms are meshes (MuJoCo collides their convex hulls)."""
+    from linkforge.mesh import build_parts
+    from linkforge.model import build_robot
+    from tests.model._models import design_for
+
+    d = design_for("planar")
+    model = build_robot(d, build_parts(d, collision="mesh"), collision="mesh")
+    write_mjcf(model, tmp_path)
+    robot = ET.parse(tmp_path / "robot.xml").getroot()
+    kinds = {g.get("type") for g in robot.iter("geom") if g.get("class") == "collision"}
+    assert "mesh" in kinds
+    m = mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml"))
+    d_ = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d_, 0)
+    mujoco.mj_forward(m, d_)
+    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+    assert all(floor in (c.geom1, c.geom2) for c in d_.contact[: d_.ncon])
+    assert _closure(m, d_) < 1e-9
