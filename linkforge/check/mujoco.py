@@ -120,10 +120,13 @@ def _ranges(m, probe, limb, leg):
     return r["hip"], r["motor_a"], r["motor_b"], (float(dd.min()), float(dd.max()))
 
 
+def _leg_joints(mujoco, m, leg) -> list[int]:
+    return [j for j in range(m.njnt) if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or "").startswith(f"{leg}_")]
+
+
 def _leg_dof(mujoco, m, d, probe, leg) -> int:
     """Hinge dofs of one leg minus the rank of its closure rows at the current state."""
-    dofs = [m.jnt_dofadr[j] for j in range(m.njnt)
-            if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or "").startswith(f"{leg}_")]
+    dofs = [m.jnt_dofadr[j] for j in _leg_joints(mujoco, m, leg)]
     eq = set(probe.eq.get(leg, []))
     rows = [i for i in range(d.nefc) if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY and d.efc_id[i] in eq]
     if not rows:
@@ -184,7 +187,7 @@ def check_closed(build_dir: Path) -> list:
     per_leg = 4 if wheel else 3
     for leg in LEGS:
         rows.append(row("mujoco", "closed", leg, "dof", _leg_dof(mujoco, m, d, probe, leg), per_leg, "", "==",
-                        note=f"{sum(1 for j in range(m.njnt) if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or '').startswith(leg + '_'))} hinges, closures removed their rank"))
+                        note=f"{len(_leg_joints(mujoco, m, leg))} hinges less the rank of the closure rows"))
     rows.append(row("mujoco", "closed", "robot", "nv", int(m.nv), None, "", note="tree dofs with the body fixed"))
     rows += _passive("closed", m, d, probe, design, limb)
     return rows
@@ -257,10 +260,10 @@ def check_open_chain(build_dir: Path) -> list:
     t = np.arange(0.0, DURATION, 0.01)
     err = dict.fromkeys(LEGS, 0.0)
     qs = {}
+    from linkforge.model.open_chain import chain_to_motor
+
     for leg in LEGS:
         r = [tuple(m.jnt_range[probe.jid(f"{leg}_{n}")]) for n in ("hip", "thigh", "knee")]
-        from linkforge.model.open_chain import chain_to_motor
-
         ends = chain_to_motor(limb, np.array([[0.0, 0.0, r[2][0]], [0.0, 0.0, r[2][1]]]))
         dd = ends[:, 2] - ends[:, 1]
         qs[leg] = motor_trajectory(t, r[0], r[1], r[1], (float(dd.min()), float(dd.max())))
@@ -276,8 +279,7 @@ def check_open_chain(build_dir: Path) -> list:
     for leg in LEGS:
         rows.append(row("mujoco", "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",
                         note="motor angles through mapping.json, against the closed loop's foot"))
-        nd = sum(1 for j in range(m.njnt) if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or "").startswith(leg + "_"))
-        rows.append(row("mujoco", "open-chain", leg, "dof", nd, per_leg, "", "=="))
+        rows.append(row("mujoco", "open-chain", leg, "dof", len(_leg_joints(mujoco, m, leg)), per_leg, "", "=="))
     rows.append(row("mujoco", "open-chain", "robot", "nv", int(m.nv), None, "", note="tree dofs with the body fixed"))
     rows += _passive("open-chain", m, d, probe, design, limb)
     return rows
