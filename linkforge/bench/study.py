@@ -38,7 +38,7 @@ PRESETS: dict = {
         "train": {
             "terrain": "traverse",
             "model": "closed",
-            "envs": 256,
+            "envs": 512,  # the rl package's per-limb configs (sized for 2 cores)
             "iterations": 300,
             "backend": "mujoco",
             "device": "cpu",
