@@ -48,7 +48,8 @@ def per_block(progress: np.ndarray, energy_steps: np.ndarray, edges: np.ndarray,
     energy_steps (T, N): the energy of each step; edges (B + 1,): block boundaries;
     alive (T, N): steps that count (False once a robot has finished or fallen).
     A step belongs to the block its robot is in at the end of the step (before the start line:
-    block 0; past the finish: not counted). Returns per-robot (N, B) arrays:
+    block 0; the step that crosses the finish: the last block), so the blocks' energies and times
+    add up to the run's. Returns per-robot (N, B) arrays:
     energy, time, distance (progress gained inside the block, clipped to the block),
     speed (distance / time) and cot.
     """
@@ -62,7 +63,7 @@ def per_block(progress: np.ndarray, energy_steps: np.ndarray, edges: np.ndarray,
     alive = np.ones_like(progress, dtype=bool) if alive is None else np.asarray(alive, dtype=bool)
     block = np.searchsorted(edges, progress, side="right") - 1
     block = np.where(progress < edges[0], 0, block)
-    block = np.where(progress >= edges[-1], B, block)
+    block = np.where(progress >= edges[-1], B - 1, block)
     energy = np.zeros((N, B))
     time = np.zeros((N, B))
     for b in range(B):

@@ -18,6 +18,8 @@ def test_straight_walk_figures(direction):
     assert r["time"] == pytest.approx(24.0 / 0.8, abs=0.02 + 1e-9)
     assert r["energy"] == pytest.approx(40.0 * r["time"])
     assert r["cot"] == pytest.approx(40.0 / (4.0 * G * 0.8), rel=2e-3)
+    assert sum(b["energy"] for b in r["blocks"].values()) == pytest.approx(r["energy"])
+    assert sum(b["time"] for b in r["blocks"].values()) == pytest.approx(r["time"])
     for name in spec.block_names:
         b = r["blocks"][name]
         assert b["crossed"]
