@@ -3,12 +3,18 @@
 from functools import lru_cache
 
 LIMBS = ("bennett", "planar", "spherical", "bennett-wheel")
+# wheel variants of the other two types (no training preset of their own)
+WHEEL_VARIANTS = ("planar-wheel", "spherical-wheel")
 
 
 @lru_cache(maxsize=None)
 def design_for(limb: str):
-    from linkforge.design import for_limb
+    from linkforge.design import design, for_limb
+    from linkforge.design.presets import PRESET_OF_TYPE
 
+    if limb in WHEEL_VARIANTS:
+        t = limb.split("-")[0]
+        return design(type=t, preset=PRESET_OF_TYPE[t], wheel=True)
     return for_limb(limb)
 
 

@@ -10,9 +10,9 @@ import pytest
 
 from linkforge.export.mjcf import write_mjcf
 from linkforge.model import LEGS
-from tests.model._models import LIMBS, open_chain_for, robot_for
+from tests.model._models import LIMBS, WHEEL_VARIANTS, open_chain_for, robot_for
 
-CASES = [(limb, variant) for limb in LIMBS for variant in ("closed", "open-chain")]
+CASES = [(limb, variant) for limb in LIMBS + WHEEL_VARIANTS for variant in ("closed", "open-chain")]
 
 
 def _model(limb, variant):
