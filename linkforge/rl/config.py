@@ -1,0 +1,223 @@
+"""Training configuration: legged_gym's defaults, overridden per limb by `configs/<limb>.toml`.
+
+A config is a plain nested dict (it is saved as JSON next to every run and travels with shipped
+policies). `load_config(limb, overrides)` merges defaults <- limb TOML <- overrides.
+"""
+
+from __future__ import annotations
+
+import copy
+import tomllib
+from pathlib import Path
+
+from linkforge.errors import LinkforgeError
+
+LIMBS = ("bennett", "planar", "spherical", "bennett-wheel")
+MODELS = ("closed", "open-chain")
+TERRAINS = ("flat", "rough", "traverse")
+BACKENDS = ("mujoco", "warp")
+CONFIG_DIR = Path(__file__).parent / "configs"
+
+
+class ConfigError(LinkforgeError, ValueError):
+    """A training option is invalid: the message names it, its value and the valid range."""
+
+
+DEFAULTS: dict = {
+    "env": {
+        "limb": "bennett",
+        "model": "closed",
+        "num_envs": 256,
+        "episode_length_s": 20.0,
+        "seed": 0,
+        "backend": "mujoco",
+        "device": "cpu",
+        "nthread": 0,  # 0: one per core
+        "send_timeouts": True,
+    },
+    "sim": {
+        "dt": 0.005,  # s, physics step (legged_gym)
+        "decimation": 4,  # physics steps per policy step: 50 Hz policy
+        "substeps": 1,  # physics steps per dt (a smaller step for the same policy rate when a model needs it)
+        "solver_iterations": 0,  # 0: keep the model's
+        "max_joint_vel": 100.0,  # rad/s; beyond it a robot counts as unstable and is reset
+        "max_base_vel": 20.0,  # m/s
+    },
+    "control": {
+        "stiffness": 20.0,  # kp, N m / rad (legged_gym / repository)
+        "damping": 0.5,  # kd, N m s / rad
+        "action_scale": 0.25,
+        "clip_actions": 100.0,
+        "torque_scale": 1.0,  # x the motor's stall torque (the paper raised it 50% for the wheel-leg robot)
+        "wheel_damping": 0.5,  # wheel velocity gain, N m s / rad
+        "wheel_action_scale": 10.0,  # rad/s per unit action
+    },
+    "init": {
+        "base_height_margin": 0.02,  # m above the feet touching the ground
+        "joint_noise": 0.0,  # rad, uniform
+        "yaw_range": 0.0,  # rad, uniform +-
+    },
+    "terrain": {
+        "kind": "flat",
+        "levels": 5,
+        "columns": 20,
+        "tile_size": 8.0,
+        "horizontal_scale": 0.1,
+        "proportions": [0.1, 0.1, 0.35, 0.25, 0.2],
+        "border": 4.0,
+        "difficulty_scale": 1.0,
+        "curriculum": True,
+        "max_init_level": 0,
+        "spawn_radius": 1.0,  # m, random offset of the spawn point inside a tile
+        "measure_heights": False,
+        "measured_points_x": [-0.8, -0.7, -0.6, -0.5, -0.4, -0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6,
+                              0.7, 0.8],
+        "measured_points_y": [-0.5, -0.4, -0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5],
+        "friction": 1.0,
+        "seed": 0,
+    },
+    "commands": {
+        "resampling_time": 10.0,  # s
+        "heading_command": True,  # yaw rate from the heading error
+        "lin_vel_x": [-1.0, 1.0],  # m/s
+        "lin_vel_y": [-1.0, 1.0],  # m/s
+        "ang_vel_yaw": [-1.0, 1.0],  # rad/s (when heading_command is off)
+        "heading": [-1.0, 1.0],  # rad
+        "zero_below": 0.2,  # m/s: smaller xy commands become 0 (stand still)
+        "fixed": None,  # [vx, vy, heading or yaw rate]: no resampling (benchmarks, play)
+    },
+    "rewards": {
+        "only_positive_rewards": True,
+        "tracking_sigma": 0.25,
+        "soft_dof_pos_limit": 0.9,
+        "soft_dof_vel_limit": 0.9,
+        "soft_torque_limit": 0.9,
+        "base_height_target": 0.26,
+        "max_contact_force": 100.0,
+        "feet_air_time_target": 0.5,
+        "scales": {
+            "termination": -0.0,
+            "tracking_lin_vel": 1.0,
+            "tracking_ang_vel": 0.5,
+            "lin_vel_z": -2.0,
+            "ang_vel_xy": -0.05,
+            "orientation": -0.0,
+            "torques": -0.0,  # the paper excludes the joint-torque penalty
+            "dof_vel": -0.0,
+            "dof_acc": -2.5e-7,
+            "base_height": -0.0,
+            "feet_air_time": 1.0,
+            "collision": -1.0,
+            "feet_stumble": -0.0,
+            "action_rate": -0.01,
+            "stand_still": -0.0,
+            "dof_pos_limits": -0.0,
+            "dof_vel_limits": -0.0,
+            "torque_limits": -0.0,
+            "feet_contact_forces": -0.0,
+        },
+    },
+    "termination": {
+        "base_contact": True,
+        "max_tilt_cos": 0.3,  # terminate when the body's up axis is this close to horizontal
+        "min_base_height": 0.05,  # m above the ground under the base
+    },
+    "randomization": {
+        "friction": [0.5, 1.25],
+        "added_mass": [-0.2, 0.5],  # kg on the base (scaled for a 3.8 kg robot)
+        "push_interval_s": 15.0,
+        "max_push_vel_xy": 0.5,  # m/s
+        "model_variants": 16,  # distinct friction / mass draws, robots take one at reset
+        "enabled": True,
+    },
+    "noise": {
+        "enabled": True,
+        "level": 1.0,
+        "dof_pos": 0.01,
+        "dof_vel": 1.5,
+        "lin_vel": 0.1,
+        "ang_vel": 0.2,
+        "gravity": 0.05,
+        "height": 0.1,
+    },
+    "obs_scales": {"lin_vel": 2.0, "ang_vel": 0.25, "dof_pos": 1.0, "dof_vel": 0.05, "height": 5.0,
+                   "clip": 100.0},
+    "train": {
+        "num_steps_per_env": 24,
+        "max_iterations": 300,
+        "save_interval": 25,
+        "obs_groups": {"actor": ["policy"], "critic": ["critic"]},
+        "actor": {"class_name": "MLPModel", "hidden_dims": [256, 128, 64], "activation": "elu",
+                  "obs_normalization": True,
+                  "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": 1.0,
+                                       "std_type": "scalar"}},
+        "critic": {"class_name": "MLPModel", "hidden_dims": [256, 128, 64], "activation": "elu",
+                   "obs_normalization": True},
+        "algorithm": {"class_name": "PPO", "num_learning_epochs": 5, "num_mini_batches": 4,
+                      "clip_param": 0.2, "gamma": 0.99, "lam": 0.95, "value_loss_coef": 1.0,
+                      "entropy_coef": 0.01, "learning_rate": 1.0e-3, "max_grad_norm": 1.0,
+                      "schedule": "adaptive", "desired_kl": 0.01, "use_clipped_value_loss": True},
+    },
+}
+
+
+def merge(base: dict, over: dict) -> dict:
+    """Recursive dict merge; `over` wins. Unknown top-level sections are refused by validate()."""
+    out = copy.deepcopy(base)
+    for k, v in (over or {}).items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in ("fixed",):
+            out[k] = merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def limb_file(limb: str) -> Path:
+    return CONFIG_DIR / f"{limb}.toml"
+
+
+def load_config(limb: str = "bennett", overrides: dict | None = None, path: Path | None = None) -> dict:
+    """Defaults <- configs/<limb>.toml (or `path`) <- overrides, validated."""
+    if limb not in LIMBS:
+        raise ConfigError(f"limb = {limb!r} is unknown: choose one of {', '.join(LIMBS)}")
+    cfg = copy.deepcopy(DEFAULTS)
+    f = Path(path) if path is not None else limb_file(limb)
+    if f.exists():
+        with open(f, "rb") as fh:
+            try:
+                cfg = merge(cfg, tomllib.load(fh))
+            except tomllib.TOMLDecodeError as exc:
+                raise ConfigError(f"config file {f} is not valid TOML: {exc}") from exc
+    elif path is not None:
+        raise ConfigError(f"config = {str(f)!r} does not exist")
+    cfg["env"]["limb"] = limb
+    cfg = merge(cfg, overrides or {})
+    validate(cfg)
+    return cfg
+
+
+def validate(cfg: dict) -> None:
+    unknown = set(cfg) - set(DEFAULTS)
+    if unknown:
+        raise ConfigError(f"config section = {sorted(unknown)[0]!r} is unknown: valid sections are {', '.join(DEFAULTS)}")
+    e = cfg["env"]
+    if e["limb"] not in LIMBS:
+        raise ConfigError(f"limb = {e['limb']!r} is unknown: choose one of {', '.join(LIMBS)}")
+    if e["model"] not in MODELS:
+        raise ConfigError(f"model = {e['model']!r} is unknown: choose one of {', '.join(MODELS)}")
+    if e["backend"] not in BACKENDS:
+        raise ConfigError(f"backend = {e['backend']!r} is unknown: choose one of {', '.join(BACKENDS)}")
+    if not isinstance(e["num_envs"], int) or e["num_envs"] < 1:
+        raise ConfigError(f"envs = {e['num_envs']!r} is invalid: must be an integer >= 1")
+    if cfg["terrain"]["kind"] not in TERRAINS and cfg["terrain"]["kind"] != "custom":
+        raise ConfigError(f"terrain = {cfg['terrain']['kind']!r} is unknown: choose one of {', '.join(TERRAINS)}")
+    s = cfg["sim"]
+    if not s["dt"] > 0 or int(s["decimation"]) < 1 or int(s["substeps"]) < 1:
+        raise ConfigError(f"sim dt = {s['dt']!r}, decimation = {s['decimation']!r}, substeps = {s['substeps']!r} "
+                          "are invalid: need dt > 0 and integers >= 1")
+    for k in cfg["rewards"]["scales"]:
+        if k not in DEFAULTS["rewards"]["scales"]:
+            raise ConfigError(f"reward = {k!r} is unknown: valid terms are {', '.join(DEFAULTS['rewards']['scales'])}")
+    t = cfg["train"]
+    if int(t["num_steps_per_env"]) < 1 or int(t["save_interval"]) < 1:
+        raise ConfigError("train num_steps_per_env and save_interval must be integers >= 1")

@@ -1,0 +1,112 @@
+"""Load a trained policy for inference: `load_policy(path) -> (policy_fn, env_cfg)`.
+
+`path` may be a run directory (its newest checkpoint), a checkpoint file (model_N.pt), a shipped or
+exported policy folder (policy.pt TorchScript + config.json), or a TorchScript file next to a
+config.json. `policy_fn(obs)` takes the env's observation TensorDict (or the "policy" tensor,
+shape (N, obs_dim)) and returns deterministic actions (N, num_actions) as a torch tensor.
+`env_cfg` is the training config; build the env from it with `make_eval_env`.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import torch
+
+from linkforge.rl.runner import RunError, latest_checkpoint
+
+
+def _resolve(path: Path) -> tuple[str, Path, Path | None]:
+    path = Path(path)
+    if not path.exists():
+        raise RunError(f"policy = {str(path)!r} does not exist: give a run directory, a checkpoint or a policy folder")
+    if path.is_dir():
+        if (path / "policy.pt").exists():
+            return "jit", path / "policy.pt", path / "config.json"
+        ck = latest_checkpoint(path)
+        if ck is None:
+            raise RunError(f"run = {str(path)!r} holds no checkpoints/model_*.pt and no policy.pt")
+        return "ckpt", ck, path / "config.json"
+    if path.suffix == ".pt":
+        try:
+            torch.jit.load(str(path), map_location="cpu")
+            return "jit", path, path.parent / "config.json"
+        except Exception:
+            return "ckpt", path, None
+    raise RunError(f"policy = {str(path)!r} is not a .pt checkpoint or TorchScript file")
+
+
+def actor_from_checkpoint(d: dict):
+    """Rebuild the rsl_rl actor (MLPModel with its observation normalizer) from a checkpoint dict."""
+    from rsl_rl.models import MLPModel
+    from rsl_rl.utils import resolve_class
+    from tensordict import TensorDict
+
+    cfg = d["env_cfg"]
+    obs = TensorDict({"policy": torch.zeros(1, d["obs_dim"]), "critic": torch.zeros(1, d["critic_obs_dim"])},
+                     batch_size=[1])
+    cls, actor_cfg = resolve_class(cfg["train"]["actor"])
+    if cls is not MLPModel and not issubclass(cls, MLPModel):  # pragma: no cover
+        raise RunError(f"actor class {cls} is not an rsl_rl MLPModel")
+    actor = cls(obs, cfg["train"]["obs_groups"], "actor", d["num_actions"], **actor_cfg)
+    actor.load_state_dict(d["actor_state_dict"])
+    actor.eval()
+    return actor
+
+
+def load_policy(path, device: str = "cpu"):
+    kind, file, cfg_file = _resolve(Path(path))
+    if kind == "jit":
+        if cfg_file is None or not cfg_file.exists():
+            raise RunError(f"policy = {str(file)!r} has no config.json beside it")
+        env_cfg = json.loads(cfg_file.read_text())
+        net = torch.jit.load(str(file), map_location=device)
+        net.eval()
+
+        def policy_fn(obs):
+            x = obs["policy"] if not isinstance(obs, torch.Tensor) else obs
+            with torch.inference_mode():
+                return net(x.to(device, torch.float32))
+
+        return policy_fn, env_cfg
+    d = torch.load(file, map_location=device, weights_only=False)
+    env_cfg = d["env_cfg"]
+    net = actor_from_checkpoint(d).as_jit().to(device)
+    net.eval()
+
+    def policy_fn(obs):
+        x = obs["policy"] if not isinstance(obs, torch.Tensor) else obs
+        with torch.inference_mode():
+            return net(x.to(device, torch.float32))
+
+    return policy_fn, env_cfg
+
+
+def eval_config(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), terrain: str | None = None,
+                episode_s: float | None = None) -> dict:
+    """The training config turned into an evaluation config: fixed command, no noise, no
+    randomization or pushes, no curriculum, and (by default) no time-out within the run."""
+    cfg = copy.deepcopy(env_cfg)
+    cfg["env"]["num_envs"] = int(num_envs)
+    cfg["commands"]["fixed"] = [float(c) for c in command]
+    cfg["noise"]["enabled"] = False
+    cfg["randomization"]["enabled"] = False
+    cfg["terrain"]["curriculum"] = False
+    if terrain is not None:
+        cfg["terrain"]["kind"] = terrain
+    if episode_s is not None:
+        cfg["env"]["episode_length_s"] = float(episode_s)
+    return cfg
+
+
+def make_eval_env(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), terrain=None, visual: bool = False,
+                  episode_s: float = 1e6, cache_dir=None):
+    """An env for a trained policy. `terrain` may be a name (flat, rough, traverse) or a Terrain."""
+    from linkforge.rl.env import LinkforgeEnv
+    from linkforge.rl.terrain import Terrain
+
+    custom = terrain if isinstance(terrain, Terrain) else None
+    cfg = eval_config(env_cfg, num_envs, command, None if custom is not None else terrain, episode_s)
+    return LinkforgeEnv(cfg, terrain=custom, visual=visual, cache_dir=cache_dir)

@@ -1,0 +1,278 @@
+"""PPO training (rsl_rl 5.x `PPO` through its `OnPolicyRunner`), with atomic checkpoints and resume.
+
+The rollout/update loop is rsl_rl's own (`alg.act`, `process_env_step`, `compute_returns`, `update`);
+this module only adds what a CLI needs around it: a progress callback per iteration, tensorboard
+scalars, checkpoints written atomically every `save_interval` iterations (tmp file + os.replace),
+and `resume` from the newest checkpoint (policy, optimizer, iteration, env RNG and curriculum).
+Distributed training (torchrun, WORLD_SIZE > 1) is rsl_rl's: rank 0 writes logs and checkpoints.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import io
+import json
+import logging
+import os
+import statistics
+import time
+from collections import deque
+from pathlib import Path
+
+import torch
+
+from linkforge.errors import LinkforgeError
+
+log = logging.getLogger(__name__)
+
+
+class RunError(LinkforgeError):
+    """A run directory is missing or does not hold what was asked for."""
+
+
+def rsl_train_cfg(cfg: dict) -> dict:
+    t = copy.deepcopy(cfg["train"])
+    t.setdefault("logger", "tensorboard")
+    t["check_for_nan"] = True
+    return t
+
+
+def atomic_torch_save(obj, path: Path) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
+    torch.save(obj, tmp)
+    with open(tmp, "rb") as fh:
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def latest_checkpoint(run_dir: Path) -> Path | None:
+    ck = Path(run_dir) / "checkpoints"
+    files = sorted(ck.glob("model_*.pt"), key=lambda p: int(p.stem.split("_")[1]))
+    return files[-1] if files else None
+
+
+class Trainer:
+    def __init__(self, env, cfg: dict, run_dir: Path | None, device: str = "cpu"):
+        from rsl_rl.runners import OnPolicyRunner
+
+        self.env = env
+        self.cfg = cfg
+        self.run_dir = Path(run_dir) if run_dir is not None else None
+        self.device = device
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf):  # rsl_rl prints the model; keep it in the log instead
+            self.rl = OnPolicyRunner(env, rsl_train_cfg(cfg), log_dir=None, device=device)
+        log.debug("%s", buf.getvalue())
+        self.alg = self.rl.alg
+        self.rank = getattr(self.rl, "gpu_global_rank", 0)
+        self.iteration = 0  # iterations completed
+        self.total_steps = 0
+        self.wall = 0.0
+        self.writer = None
+        self.rewbuffer: deque = deque(maxlen=100)
+        self.lenbuffer: deque = deque(maxlen=100)
+        n = env.num_envs
+        self.cur_rew = torch.zeros(n, device=device)
+        self.cur_len = torch.zeros(n, device=device)
+
+    # ---------------------------------------------------------------- checkpoints
+    def state(self) -> dict:
+        d = self.alg.save()
+        d.update({
+            "iter": self.iteration, "total_steps": self.total_steps, "wall": self.wall,
+            "env_cfg": self.cfg, "obs_dim": int(self.env.get_observations()["policy"].shape[1]),
+            "critic_obs_dim": int(self.env.get_observations()["critic"].shape[1]),
+            "num_actions": int(self.env.num_actions),
+            "env_rng": self.env.gen.get_state(), "torch_rng": torch.get_rng_state(),
+            "levels": self.env.levels.cpu(),
+        })
+        return d
+
+    def save(self) -> Path | None:
+        if self.run_dir is None or self.rank != 0:
+            return None
+        path = self.run_dir / "checkpoints" / f"model_{self.iteration}.pt"
+        atomic_torch_save(self.state(), path)
+        return path
+
+    def load(self, path: Path) -> None:
+        d = torch.load(path, weights_only=False, map_location=self.device)
+        self.alg.load(d, None, strict=True)
+        self.iteration = int(d["iter"])
+        self.total_steps = int(d.get("total_steps", 0))
+        self.wall = float(d.get("wall", 0.0))
+        if "env_rng" in d:
+            self.env.gen.set_state(d["env_rng"])
+            torch.set_rng_state(d["torch_rng"])
+        if "levels" in d and d["levels"].shape == self.env.levels.shape:
+            self.env.levels[:] = d["levels"].to(self.env.levels.device)
+
+    # ---------------------------------------------------------------- training
+    def _writer(self):
+        if self.writer is None and self.run_dir is not None and self.rank == 0:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self.writer = SummaryWriter(log_dir=str(self.run_dir / "tb"), flush_secs=10)
+        return self.writer
+
+    def learn(self, iterations: int, callback=None, save_interval: int | None = None) -> dict:
+        env, alg = self.env, self.alg
+        steps = int(self.cfg["train"]["num_steps_per_env"])
+        save_every = int(save_interval or self.cfg["train"]["save_interval"])
+        if self.iteration == 0 and self.cfg["train"].get("init_at_random_ep_len", True):
+            # legged_gym: spread the first episodes' ends so resets are not synchronized
+            env.episode_length_buf = torch.randint(0, int(env.max_episode_length), env.episode_length_buf.shape,
+                                                   generator=env.gen, device=env.episode_length_buf.device)
+        obs = env.get_observations().to(self.device)
+        alg.train_mode()
+        if getattr(self.rl, "is_distributed", False):
+            alg.broadcast_parameters()
+        writer = self._writer()
+        stats: dict = {}
+        end = self.iteration + int(iterations)
+        while self.iteration < end:
+            t0 = time.time()
+            ep_logs: dict[str, list] = {}
+            with torch.inference_mode():
+                for _ in range(steps):
+                    actions = alg.act(obs)
+                    obs, rew, dones, extras = env.step(actions.to(env.device))
+                    obs, rew, dones = obs.to(self.device), rew.to(self.device), dones.to(self.device)
+                    alg.process_env_step(obs, rew, dones, extras)
+                    self.cur_rew += rew
+                    self.cur_len += 1
+                    done_ids = (dones > 0).nonzero(as_tuple=False).flatten()
+                    if done_ids.numel():
+                        self.rewbuffer.extend(self.cur_rew[done_ids].cpu().tolist())
+                        self.lenbuffer.extend(self.cur_len[done_ids].cpu().tolist())
+                        self.cur_rew[done_ids] = 0
+                        self.cur_len[done_ids] = 0
+                    for k, v in extras.get("log", {}).items():
+                        ep_logs.setdefault(k, []).append(float(v.float().mean()) if torch.is_tensor(v) else float(v))
+                t1 = time.time()
+                alg.compute_returns(obs)
+            loss = alg.update()
+            t2 = time.time()
+            self.iteration += 1
+            n = env.num_envs * steps * int(os.environ.get("WORLD_SIZE", "1"))
+            self.total_steps += n
+            self.wall += t2 - t0
+            stats = {
+                "iteration": self.iteration, "end": end, "steps": self.total_steps, "wall_s": self.wall,
+                "env_steps_per_s": env.num_envs * steps / max(t1 - t0, 1e-9), "total_steps_per_s": n / max(t2 - t0, 1e-9),
+                "collect_s": t1 - t0, "learn_s": t2 - t1,
+                "mean_reward": statistics.mean(self.rewbuffer) if self.rewbuffer else float("nan"),
+                "mean_episode_length": statistics.mean(self.lenbuffer) if self.lenbuffer else float("nan"),
+                "action_std": float(alg.get_policy().output_std.detach().mean()),
+                "learning_rate": float(alg.learning_rate),
+                "unstable_total": int(env.unstable_count), "falls_total": int(env.fall_count),
+            }
+            for k, vals in ep_logs.items():
+                stats[k.strip("/")] = sum(vals) / len(vals)
+            stats.update({f"loss_{k}": float(v) for k, v in loss.items()})
+            if writer is not None:
+                for k, v in stats.items():
+                    if isinstance(v, (int, float)) and k not in ("iteration", "end"):
+                        writer.add_scalar(_tb_name(k), v, self.iteration)
+            if self.iteration % save_every == 0 or self.iteration == end:
+                self.save()
+                self._write_status(stats)
+            if callback is not None:
+                callback(stats)
+        if writer is not None:
+            writer.flush()
+        return stats
+
+    def _write_status(self, stats):
+        if self.run_dir is None or self.rank != 0:
+            return
+        atomic_write_text(self.run_dir / "status.json", json.dumps(
+            {k: v for k, v in stats.items() if isinstance(v, (int, float, str))}, indent=1) + "\n")
+
+    def close(self):
+        if self.writer is not None:
+            self.writer.close()
+
+
+def _tb_name(k: str) -> str:
+    if k.startswith("rew_"):
+        return f"Episode/{k}"
+    if k.startswith("loss_"):
+        return f"Loss/{k[5:]}"
+    if k in ("env_steps_per_s", "total_steps_per_s", "collect_s", "learn_s", "wall_s", "steps"):
+        return f"Perf/{k}"
+    return f"Train/{k}"
+
+
+def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", envs: int | None = None,
+          iterations: int | None = None, backend: str = "mujoco", device: str = "cpu", seed: int = 0,
+          out: Path | str = "runs/default", resume: bool = False, overrides: dict | None = None,
+          callback=None, on_start=None, config_path: Path | None = None, cache_dir: Path | None = None) -> dict:
+    """Train one policy into `out` (config.json, checkpoints/, tb/, status.json).
+
+    iterations is the run's total: a resumed run stops where the uninterrupted one would have.
+    """
+    from linkforge.rl.config import ConfigError, load_config, merge
+    from linkforge.rl.env import LinkforgeEnv
+
+    out = Path(out)
+    cfg_file = out / "config.json"
+    if resume:
+        if not cfg_file.exists():
+            raise RunError(f"run = {str(out)!r} has no config.json to resume from (start it without --resume)")
+        cfg = json.loads(cfg_file.read_text())
+        if envs is not None and int(envs) != cfg["env"]["num_envs"]:
+            raise ConfigError(f"envs = {envs} differs from the run's {cfg['env']['num_envs']}: a resumed run keeps its envs")
+    else:
+        if envs is not None and (int(envs) != envs or envs < 1):
+            raise ConfigError(f"envs = {envs!r} is invalid: must be an integer >= 1")
+        if iterations is not None and iterations < 1:
+            raise ConfigError(f"iterations = {iterations!r} is invalid: must be >= 1")
+        over = {"env": {"model": model, "backend": backend, "device": device, "seed": int(seed)},
+                "terrain": {"kind": terrain}}
+        if envs is not None:
+            over["env"]["num_envs"] = int(envs)
+        if terrain != "flat":
+            over["terrain"]["measure_heights"] = True
+        if iterations is not None:
+            over["train"] = {"max_iterations": int(iterations)}
+        cfg = load_config(limb, merge(over, overrides or {}), path=config_path)
+        if latest_checkpoint(out) is not None:
+            raise RunError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
+        out.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
+    if iterations is not None:
+        cfg["train"]["max_iterations"] = int(iterations)
+    torch.manual_seed(int(cfg["env"]["seed"]))
+    if int(cfg["env"]["nthread"]) > 0:
+        # one thread per run on a shared machine: no thread pools spinning against each other
+        torch.set_num_threads(int(cfg["env"]["nthread"]))
+    env = LinkforgeEnv(cfg, cache_dir=cache_dir)
+    dev = cfg["env"]["device"] if cfg["env"]["backend"] == "warp" else device
+    trainer = Trainer(env, cfg, out, device=dev)
+    if resume:
+        ck = latest_checkpoint(out)
+        if ck is not None:
+            trainer.load(ck)
+            log.info("resumed from %s (iteration %d)", ck, trainer.iteration)
+    total = int(cfg["train"]["max_iterations"])
+    if on_start is not None:
+        on_start(env, trainer, total)
+    try:
+        stats = trainer.learn(max(0, total - trainer.iteration), callback=callback) if trainer.iteration < total else {}
+    finally:
+        trainer.close()
+        env.close()
+    stats["run_dir"] = str(out)
+    return stats

@@ -1,0 +1,264 @@
+"""The training scene: the robot that `linkforge build` writes, loaded with mujoco.MjSpec, on a terrain.
+
+The robot is never re-modelled here: robot.xml is loaded as written; the scene only adds the ground
+(a plane or the terrain's heightfield), a light, contact sensors for the rewards, and turns the
+position actuators into torque inputs, because the env computes the PD torque itself every physics
+step (legged_gym's way) so that the motor's torque-speed envelope can be applied.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from linkforge.errors import LinkforgeError
+from linkforge.rl.terrain import Terrain
+
+log = logging.getLogger(__name__)
+
+LEGS = ("FL", "FR", "RL", "RR")
+GROUND = "terrain"
+
+
+class SceneError(LinkforgeError):
+    """The robot model lacks something the env needs (a named joint, actuator or site)."""
+
+
+def default_cache_dir() -> Path:
+    return Path(os.environ.get("LINKFORGE_CACHE", Path.home() / ".cache" / "linkforge")) / "rl"
+
+
+def robot_xml_path(limb: str, model: str = "closed", cache_dir: Path | None = None) -> Path:
+    """Build (once, cached by design) the MJCF of a preset limb and return its robot.xml."""
+    from linkforge import __version__
+    from linkforge.build import build
+    from linkforge.design.presets import for_limb
+
+    design = for_limb(limb)
+    key = hashlib.sha1(json.dumps([design.to_dict(), model, __version__], sort_keys=True, default=str)
+                       .encode()).hexdigest()[:10]
+    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    out = root / f"{design.name}-{model}-{key}"
+    rel = Path("mjcf/robot.xml") if model == "closed" else Path("open_chain/mjcf/robot.xml")
+    if not (out / rel).exists():
+        log.info("building %s (%s) into %s", design.name, model, out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        build(design, out, formats="mjcf" if model == "closed" else "open-chain", force=True)
+    if not (out / rel).exists():
+        raise SceneError(f"model = {model!r}: the build wrote no {rel} under {out}")
+    return out / rel
+
+
+@dataclass
+class SceneInfo:
+    """Indices into the compiled model that the env reads every step."""
+
+    act_names: list[str]
+    act_qpos: np.ndarray  # (A,) qpos address of each actuator's joint
+    act_dof: np.ndarray  # (A,) dof address
+    act_range: np.ndarray  # (A, 2) joint range (rad), +-inf where unlimited
+    is_wheel: np.ndarray  # (A,) bool
+    foot_sensor: np.ndarray  # (F,) sensordata address of each foot's [found, fx, fy, fz]
+    collision_sensor: np.ndarray  # (C,) sensordata address of each penalized body's "found"
+    collision_legs: list[str]
+    base_sensor: int  # sensordata address of the base's "found"
+    base_body: int
+    foot_sites: np.ndarray  # (F,) site ids
+    home_qpos: np.ndarray  # (nq,) base at the origin on z = 0 ground, loops closed
+
+
+def _add_contact_sensor(spec, name: str, objtype, objname: str, data: str, reduce: int):
+    s = spec.add_sensor()
+    s.name = name
+    s.type = mujoco.mjtSensor.mjSENS_CONTACT
+    s.objtype = objtype
+    s.objname = objname
+    s.reftype = mujoco.mjtObj.mjOBJ_GEOM
+    s.refname = GROUND
+    # intprm = [data bits, reduce, num]: data bits found=1, force=2 (mjtConDataField order)
+    bits = {"found": 1, "found force": 1 | 2}[data]
+    s.intprm[0] = bits
+    s.intprm[1] = reduce
+    s.intprm[2] = 1
+    return s
+
+
+def add_ground(spec: mujoco.MjSpec, terrain: Terrain, friction: float = 1.0):
+    """The terrain as a plane (flat) or a heightfield geom named "terrain" matching terrain.height_at."""
+    wb = spec.worldbody
+    if terrain.flat:
+        g = wb.add_geom()
+        g.name = GROUND
+        g.type = mujoco.mjtGeom.mjGEOM_PLANE
+        g.size = [0, 0, 0.05]
+    else:
+        h = terrain.heights
+        lo, hi = float(h.min()), float(h.max())
+        span = max(hi - lo, 1e-3)
+        nx, ny = h.shape
+        hf = spec.add_hfield()
+        hf.name = GROUND
+        # MuJoCo: rows run along y, columns along x; elevation = data * size[2] (+ geom z).
+        hf.nrow, hf.ncol = ny, nx
+        ex, ey = terrain.extent
+        hf.size = [ex / 2, ey / 2, span, 0.1]
+        hf.userdata = ((h - lo) / span).T.astype(np.float32).ravel().tolist()
+        g = wb.add_geom()
+        g.name = GROUND
+        g.type = mujoco.mjtGeom.mjGEOM_HFIELD
+        g.hfieldname = GROUND
+        g.pos = [terrain.origin[0] + ex / 2, terrain.origin[1] + ey / 2, lo]
+    g.friction = [friction, 0.005, 0.0001]
+    g.contype = 1
+    g.conaffinity = 1
+    g.rgba = [0.55, 0.6, 0.65, 1]
+    return g
+
+
+def load_scene(robot_xml: Path, terrain: Terrain, visual: bool = False, torque_limits: np.ndarray | None = None,
+               friction: float = 1.0, dt: float | None = None) -> tuple[mujoco.MjModel, SceneInfo, mujoco.MjSpec]:
+    """Compile robot + ground + sensors. torque_limits: per-actuator |ctrl| bound (N m)."""
+    robot_xml = Path(robot_xml)
+    if not robot_xml.exists():
+        raise SceneError(f"robot model = {str(robot_xml)!r} does not exist: run `linkforge build` first")
+    spec = mujoco.MjSpec.from_file(str(robot_xml))
+    spec.modelname = "linkforge_rl"
+    if dt is not None:
+        spec.option.timestep = float(dt)
+    if not visual:
+        # Training needs no visual meshes: drop them (faster compile and kinematics).
+        for g in list(spec.geoms):
+            if g.contype == 0 and g.conaffinity == 0 and g.group == 2:
+                spec.delete(g)
+        used = {g.meshname for g in spec.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH}
+        for m in list(spec.meshes):
+            if m.name not in used:
+                spec.delete(m)
+        spec.meshdir = str((robot_xml.parent / (spec.meshdir or "")).resolve())
+    else:
+        spec.meshdir = str((robot_xml.parent / (spec.meshdir or "")).resolve())
+    wb = spec.worldbody
+    add_ground(spec, terrain, friction)
+    light = wb.add_light()
+    light.pos = [0, 0, 4]
+    light.dir = [0, 0, -1]
+    light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+
+    # Torque inputs instead of MuJoCo's position servos (the env applies kp, kd and the motor envelope).
+    acts = list(spec.actuators)
+    if not acts:
+        raise SceneError(f"{robot_xml} has no actuators: expected {{leg}}_hip, _motor_a, _motor_b")
+    for i, a in enumerate(acts):
+        lim = float(torque_limits[i]) if torque_limits is not None else float(max(abs(a.forcerange[0]), abs(a.forcerange[1]), 1.0))
+        a.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+        a.gainprm[:] = 0
+        a.gainprm[0] = 1.0
+        a.biastype = mujoco.mjtBias.mjBIAS_NONE
+        a.biasprm[:] = 0
+        a.dyntype = mujoco.mjtDyn.mjDYN_NONE
+        a.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        a.ctrlrange = [-lim, lim]
+        a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        a.forcerange = [-lim, lim]
+
+    # Contact sensors against the ground: foot force (netforce), penalized bodies, the base.
+    sites = {s.name: s for s in spec.sites}
+    foot_bodies = {}
+    for leg in LEGS:
+        s = sites.get(f"{leg}_foot")
+        if s is None:
+            raise SceneError(f"{robot_xml} has no site {leg}_foot")
+        foot_bodies[leg] = s.parent.name
+    B = mujoco.mjtObj.mjOBJ_BODY
+    NET, ANY = 3, 0  # contact sensor reduce modes: netforce, none (MJCF reduce="netforce" / default)
+    for leg in LEGS:
+        _add_contact_sensor(spec, f"{leg}_foot_contact", B, foot_bodies[leg], "found force", NET)
+    body_names = {b.name for b in spec.bodies}
+    pen = []
+    for leg in LEGS:
+        for part in ("hip", "link1", "link2", "link3", "link4"):
+            n = f"{leg}_{part}"
+            if n in body_names and n != foot_bodies[leg]:
+                pen.append(n)
+                _add_contact_sensor(spec, f"{n}_contact", B, n, "found", ANY)
+    if "base" not in body_names:
+        raise SceneError(f"{robot_xml} has no body 'base'")
+    _add_contact_sensor(spec, "base_contact", B, "base", "found", ANY)
+    m = spec.compile()
+    info = _scene_info(m, pen)
+    return m, info, spec
+
+
+def _scene_info(m: mujoco.MjModel, pen: list[str]) -> SceneInfo:
+    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu)]
+    jid = m.actuator_trnid[:, 0]
+    qadr = m.jnt_qposadr[jid].copy()
+    dadr = m.jnt_dofadr[jid].copy()
+    rng = np.where(m.jnt_limited[jid, None].astype(bool), m.jnt_range[jid], [-np.inf, np.inf])
+    is_wheel = np.array([n.endswith("_wheel") for n in names])
+
+    def sadr(name):
+        i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)
+        if i < 0:
+            raise SceneError(f"sensor {name} missing from the compiled scene")
+        return int(m.sensor_adr[i])
+
+    foot = np.array([sadr(f"{leg}_foot_contact") for leg in LEGS])
+    col = np.array([sadr(f"{n}_contact") for n in pen], dtype=int)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    foot_sites = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot") for leg in LEGS])
+    home = m.qpos0.copy()
+    # Put the lowest point of the robot on z = 0: the lowest collision geom's bottom (sphere, capsule
+    # or box extents along z via the geom AABB in world coordinates).
+    low = np.inf
+    for gi in range(m.ngeom):
+        if m.geom_bodyid[gi] == 0 or (m.geom_contype[gi] == 0 and m.geom_conaffinity[gi] == 0):
+            continue
+        R = d.geom_xmat[gi].reshape(3, 3)
+        aabb = m.geom_aabb[gi]
+        c = d.geom_xpos[gi] + R @ aabb[:3]
+        ext = np.abs(R) @ aabb[3:]
+        low = min(low, c[2] - ext[2])
+    free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+    if not free:
+        raise SceneError("the robot has no free joint on 'base'")
+    home[m.jnt_qposadr[free[0]] + 2] -= low
+    return SceneInfo(act_names=names, act_qpos=qadr, act_dof=dadr, act_range=rng, is_wheel=is_wheel,
+                     foot_sensor=foot, collision_sensor=col, collision_legs=pen, base_sensor=sadr("base_contact"),
+                     base_body=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base"), foot_sites=foot_sites,
+                     home_qpos=home)
+
+
+def variants(m: mujoco.MjModel, n: int, friction, added_mass, base_body: int, seed: int) -> list[mujoco.MjModel]:
+    """n copies of the model with random ground-contact friction and base mass (index 0 nominal)."""
+    rng = np.random.default_rng(seed)
+    out = [m]
+    for _ in range(max(0, n - 1)):
+        mm = _copy_model(m)
+        f = rng.uniform(*friction)
+        mm.geom_friction[:, 0] = f
+        dm = rng.uniform(*added_mass)
+        scale = (m.body_mass[base_body] + dm) / m.body_mass[base_body]
+        mm.body_mass[base_body] = m.body_mass[base_body] + dm
+        mm.body_inertia[base_body] = m.body_inertia[base_body] * scale
+        out.append(mm)
+    return out
+
+
+def _copy_model(m):
+    import copy
+
+    return copy.deepcopy(m)
+
+
+def scratch_dir() -> tempfile.TemporaryDirectory:
+    return tempfile.TemporaryDirectory(prefix="linkforge-rl-")

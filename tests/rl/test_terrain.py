@@ -1,0 +1,122 @@
+"""Terrain generator: tile types by column, tile heights at a difficulty, the MuJoCo heightfield agreeing
+with Terrain.height_at, and the curriculum's promotion / demotion."""
+
+import mujoco
+import numpy as np
+import pytest
+import torch
+
+from linkforge.rl.scene import add_ground
+from linkforge.rl.terrain import (TERRAIN_TYPES, Terrain, TerrainError, generate, make_tile, tile_type_of,
+                                  update_levels)
+
+
+def test_column_types_follow_the_proportions():
+    types = [tile_type_of(c, 20) for c in range(20)]
+    counts = {t: types.count(t) for t in TERRAIN_TYPES}
+    assert counts == {"smooth_slope": 2, "rough_slope": 2, "stairs_up": 7, "stairs_down": 5, "discrete": 4}
+    # ordered as legged_gym's cumulative proportions
+    assert types[0] == "smooth_slope" and types[-1] == "discrete"
+
+
+@pytest.mark.parametrize("d", [0.0, 0.5, 0.9])
+def test_stairs_heights(d):
+    rng = np.random.default_rng(0)
+    up = make_tile("stairs_up", d, 80, 0.1, rng, _params())
+    down = make_tile("stairs_down", d, 80, 0.1, rng, _params())
+    step = 0.05 + 0.18 * d
+    # one step height between neighbouring treads, the centre platform lowest (up) or highest (down)
+    levels_up = np.unique(np.round(up, 6))
+    assert np.allclose(np.diff(levels_up), step, atol=1e-9)
+    assert up[40, 40] == up.min() and up[40, 40] < 0
+    assert down[40, 40] == down.max() and down[40, 40] > 0
+    assert up[0, 0] == 0.0 and down[0, 0] == 0.0
+
+
+def test_slope_and_rough_and_discrete():
+    rng = np.random.default_rng(1)
+    p = _params()
+    s = make_tile("smooth_slope", 0.5, 80, 0.1, rng, p)
+    # slope 0.4 d, so the pyramid rises 0.2 m per metre from the edge until the 3 m platform
+    assert abs(abs(s[10, 40] - s[0, 40]) - 0.2 * 1.0) < 0.03
+    flat_top = s[30:50, 30:50]
+    assert np.ptp(flat_top) < 1e-9
+    # same seed: same slope sign, so the difference is the +-0.05 m noise alone
+    r = (make_tile("rough_slope", 0.5, 80, 0.1, np.random.default_rng(5), p)
+         - make_tile("smooth_slope", 0.5, 80, 0.1, np.random.default_rng(5), p))
+    assert 0.01 < np.abs(r).max() <= 0.05 + 1e-9
+    disc = make_tile("discrete", 0.5, 80, 0.1, rng, p)
+    hmax = 0.05 + 0.2 * 0.5
+    assert set(np.round(np.unique(disc), 6)) <= set(np.round([0.0, -hmax, -hmax / 2, hmax / 2, hmax], 6))
+    assert np.all(disc[26:54, 26:54] == 0.0)  # the 3 m platform where robots spawn
+
+
+def test_generate_grid_spawn_and_bad_arguments():
+    t = generate(levels=3, columns=5, tile_size=8.0, border=2.0, seed=0)
+    assert t.heights.shape == (2 * 20 + 3 * 80 + 1, 2 * 20 + 5 * 80 + 1)
+    assert t.spawn.shape == (3, 5, 3)
+    assert t.tile_types == tuple(tile_type_of(c, 5) for c in range(5))
+    # difficulty rises with the row: the stairs tile's extreme height grows
+    col = t.tile_types.index("stairs_down")
+    ext = [np.abs(t.heights[20 + r * 80:20 + (r + 1) * 80, 20 + col * 80:20 + (col + 1) * 80]).max() for r in range(3)]
+    assert ext[0] < ext[1] < ext[2]
+    with pytest.raises(TerrainError, match="levels"):
+        generate(levels=0)
+    with pytest.raises(TerrainError, match="proportions"):
+        generate(proportions=(1, 0, 0))
+    with pytest.raises(TerrainError, match="NaN"):
+        Terrain(heights=np.full((3, 3), np.nan))
+
+
+def test_heightfield_matches_height_at():
+    """mj_ray straight down onto the compiled heightfield hits where Terrain.height_at says."""
+    rng = np.random.default_rng(3)
+    ii, jj = np.meshgrid(np.arange(31), np.arange(21), indexing="ij")
+    # a tilted plane (bilinear and MuJoCo's triangles agree exactly on it) plus small bumps
+    h = 0.03 * ii - 0.02 * jj + rng.uniform(-0.005, 0.005, size=(31, 21))
+    t = Terrain(heights=h, horizontal_scale=0.1, origin=(-1.0, 2.0), spawn=np.zeros((1, 1, 3)))
+    spec = mujoco.MjSpec()
+    add_ground(spec, t)
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    geomid = np.zeros(1, dtype=np.int32)
+    xs = rng.uniform(-0.95, 1.95, 40)
+    ys = rng.uniform(2.05, 3.95, 40)
+    for x, y in zip(xs, ys):
+        dist = mujoco.mj_ray(m, d, np.array([x, y, 5.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, geomid)
+        z = 5.0 - dist
+        # MuJoCo triangulates each cell; bilinear interpolation agrees to within the bumps
+        assert abs(z - t.height_at(np.array(x), np.array(y))) < 0.006
+    # at grid points the two agree exactly (up to float32 storage)
+    for i, j in ((3, 4), (10, 17), (25, 2)):
+        x, y = -1.0 + i * 0.1, 2.0 + j * 0.1
+        dist = mujoco.mj_ray(m, d, np.array([x, y, 5.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, geomid)
+        assert abs((5.0 - dist) - h[i, j]) < 1e-5
+    # torch path == numpy path
+    tx = torch.tensor(xs, dtype=torch.float32)
+    ty = torch.tensor(ys, dtype=torch.float32)
+    assert np.allclose(t.height_at(tx, ty).numpy(), t.height_at(xs, ys), atol=1e-5)
+
+
+def test_curriculum_promotion_and_demotion():
+    rng = np.random.default_rng(0)
+    levels = np.array([0, 2, 2, 4, 0])
+    dist = np.array([5.0, 5.0, 0.5, 5.0, 0.1])  # tile 8 m: > 4 m walks up
+    cmd = np.array([10.0, 10.0, 10.0, 10.0, 10.0])  # < 5 m of a 10 m command walks down
+    new = update_levels(levels, dist, cmd, 8.0, max_level=5, rng=rng)
+    assert new[0] == 1 and new[1] == 3 and new[2] == 1
+    assert 0 <= new[3] < 5  # past the top: a random level
+    assert new[4] == 0  # never below 0
+    # torch version, same rules
+    g = torch.Generator().manual_seed(0)
+    tn = update_levels(torch.tensor(levels), torch.tensor(dist), torch.tensor(cmd), 8.0, 5, g)
+    assert tn[0] == 1 and tn[1] == 3 and tn[2] == 1 and tn[4] == 0 and 0 <= tn[3] < 5
+    # a robot that walked neither far nor too little stays
+    assert update_levels(np.array([2]), np.array([3.0]), np.array([4.0]), 8.0, 5, rng)[0] == 2
+
+
+def _params():
+    from linkforge.rl.terrain import DEFAULT_TILE_PARAMS
+
+    return dict(DEFAULT_TILE_PARAMS)
