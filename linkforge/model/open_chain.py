@@ -177,6 +177,7 @@ def mapping_doc(model: RobotModel, samples: int = 181) -> dict:
         legs.append({"leg": lg.name, "mirrored": lg.mirrored,
                      "motor_joints": [f"{p}hip", f"{p}motor_a", f"{p}motor_b"],
                      "chain_joints": [f"{p}{r}" for r in CHAIN_ROLES]})
+    chain = build_open_chain(model)
     role = "j2" if model.variant == "closed" else "knee"
     kj = next(j for j in model.joints if j.role == role)
     lo, hi = kj.limits if kj.limits else (-np.pi / 2, np.pi / 2)
@@ -199,6 +200,14 @@ def mapping_doc(model: RobotModel, samples: int = 181) -> dict:
                     "g = dtheta2/dtheta1 = -K / (sin(t/2)^2 + K^2 cos(t/2)^2) at t = theta1",
         "torque": "tau_motor = J^T tau_chain: tau_hip = t_hip, tau_A = -g t_knee, tau_B = t_thigh + g t_knee; "
                   "inverse: t_thigh = tau_A + tau_B, t_knee = -tau_A / g",
+        "motor_limits": "the real limits are on the motors: |tau_A| = |g t_knee| and |tau_B| = |t_thigh + g t_knee| "
+                        "at most the stall torque; the chain actuators' forceranges (thigh 2 x stall, knee stall / |g| "
+                        "at home) are the envelope of that at home",
+        "chain_actuators": [
+            {"name": a.name, "joint": a.joint, "mode": a.mode, "kp": a.kp, "kd": a.kd,
+             "torque_limit": a.torque_limit, "velocity_limit": a.velocity_limit}
+            for a in chain.actuators
+        ],
         "legs": legs,
         "lumped": {k: v for k, v in LUMPED.items()},
         "table": {
