@@ -68,7 +68,9 @@ def _boss(centre, axis, lo, hi, st: PartSettings, pulley: tuple | None, side: in
     if pulley is not None:
         prof, _ = pulley
         T = S.pose(centre, S.any_perpendicular(axis), axis)
-        disc = mf.Manifold.extrude(prof, st.pulley_width).translate((0.0, 0.0, hi))
+        # the pulley starts inside the boss: a coplanar junction would leave pinched vertices
+        sink = min(0.001, 0.5 * (hi - lo))
+        disc = mf.Manifold.extrude(prof, st.pulley_width + sink).translate((0.0, 0.0, hi - sink))
         solid.append(S.place(disc, T))
         outer = hi + st.pulley_width
     b = st.bearing_spec
@@ -79,12 +81,15 @@ def _boss(centre, axis, lo, hi, st: PartSettings, pulley: tuple | None, side: in
     return solid, [seat, bore], span
 
 
-def build_links(design: RobotDesign, axes: dict, st: PartSettings, home: dict | None = None) -> dict[str, LinkSolid]:
+def build_links(design: RobotDesign, axes: dict, st: PartSettings, home: dict | None = None,
+                extra: dict[str, int] | None = None) -> dict[str, LinkSolid]:
     """Solids of link1..link4 in their body frames, from `link_axes(limb)`; `home` (limb_frames at
-    the home pose) lets a spherical limb route its toe strut clear of the other links."""
+    the home pose) lets a spherical limb route its toe strut clear of the other links. `extra`
+    moves a link that many layers further out (for loops whose opposite links cross)."""
+    extra = extra or {}
     if design.loop.type == "spherical":
-        return _spherical_links(design, axes, st, home)
-    return _skew_links(design, axes, st)
+        return _spherical_links(design, axes, st, home, extra)
+    return _skew_links(design, axes, st, extra)
 
 
 def _toe(design: RobotDesign, st: PartSettings, p3, normal, foot):
@@ -122,13 +127,14 @@ def _toe(design: RobotDesign, st: PartSettings, p3, normal, foot):
     return solids, cuts, [(p3, foot)], foot
 
 
-def _skew_links(design: RobotDesign, axes: dict, st: PartSettings) -> dict[str, LinkSolid]:
+def _skew_links(design: RobotDesign, axes: dict, st: PartSettings, extra: dict) -> dict[str, LinkSolid]:
     T, W, g = design.link_thickness, design.link_width, st.layer_gap
-    h = g / 2 + T / 2  # layer centre offset from the joint's DH origin
     signs = end_signs(axes)
     prof = pulley_profile(st.pulley_teeth, st.segments)
     out = {}
     for name, (pA, zA, pB, zB) in axes.items():
+        lift = extra.get(name, 0) * (T + g)
+        h = g / 2 + T / 2 + lift  # layer centre offset from the joint's DH origin
         sA, sB = signs[name]
         uA, uB = sA * zA, sB * zB
         d = S.unit(pB - pA)
@@ -144,7 +150,7 @@ def _skew_links(design: RobotDesign, axes: dict, st: PartSettings) -> dict[str, 
         cuts, ends = [], []
         for (p, u, j) in ((pA, uA, LOOP_JOINTS[name][0]), (pB, uB, LOOP_JOINTS[name][1])):
             pul = prof if j == "j1" else None
-            s, c, span = _boss(p, u, g / 2, g / 2 + T, st, pul)
+            s, c, span = _boss(p, u, g / 2 + lift, g / 2 + T + lift, st, pul)
             solids += s
             cuts += c
             ends.append(JointEnd(j, p, u, span))
@@ -202,11 +208,11 @@ def _strut_start(arc_pts: list, centre, r_out: float, others) -> np.ndarray:
     return best
 
 
-def strut_radius(design: RobotDesign, st: PartSettings) -> float:
+def strut_radius(design: RobotDesign, st: PartSettings, extra: int = 0) -> float:
     """Radius the spherical toe strut climbs to before heading for the foot, so that its straight
     leg to the foot stays outside every link (outer layer, pulleys and bosses) at any angle."""
     T, W = design.link_thickness, design.link_width
-    r_outer = sphere_radius(design, st, 1) + T / 2 + st.pulley_width
+    r_outer = sphere_radius(design, st, 1 + extra) + T / 2 + st.pulley_width
     lateral = max(st.boss_diameter / 2, W / 2, st.pulley_teeth * GT2_PITCH / (2 * math.pi))
     r_clear = math.hypot(r_outer, lateral) + W / 2 + 0.002
     F = design.limb.foot_ext
@@ -215,7 +221,8 @@ def strut_radius(design: RobotDesign, st: PartSettings) -> float:
     return max(r_clear, r_clear * F / math.sqrt(F * F - r_clear * r_clear))
 
 
-def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: dict | None) -> dict[str, LinkSolid]:
+def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: dict | None,
+                     extra: dict) -> dict[str, LinkSolid]:
     T, W = design.link_thickness, design.link_width
     rays = ray_signs(axes)
     prof = pulley_profile(st.pulley_teeth, st.segments)
@@ -223,18 +230,23 @@ def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: di
     for name, (pA, zA, _pB, zB) in axes.items():
         rA, rB = rays[name]
         uA, uB = rA * zA, rB * zB
-        r = sphere_radius(design, st, SPHERE_LAYER[name])
+        layer = SPHERE_LAYER[name] + extra.get(name, 0)
+        r = sphere_radius(design, st, layer)
         centre = pA  # all axes meet at the centre
         n = np.cross(uA, uB)
         ang = math.acos(float(np.clip(np.dot(uA, uB), -1.0, 1.0)))
         n = S.unit(n) if np.linalg.norm(n) > 1e-9 else S.any_perpendicular(uA)
-        solids = [S.arc_bar(centre, n, uA, ang, r, W, T, 4 * st.segments)]
+        # the arc runs a little into both bosses, so that its end faces do not pass through the
+        # joint axes (coincident with the bore and seat polygons they leave nanometre slivers)
+        over = 0.3 * (st.boss_diameter / 2) / r
+        start = S.unit(math.cos(over) * uA - math.sin(over) * S.unit(np.cross(n, uA)))
+        solids = [S.arc_bar(centre, n, start, ang + 2 * over, r, W, T, 4 * st.segments)]
         cuts, ends = [], []
         for (u, j) in ((uA, LOOP_JOINTS[name][0]), (uB, LOOP_JOINTS[name][1])):
             pul = prof if j == "j1" else None
             c0 = centre + r * u
             # the inner layer's seat and pulley face the centre, the outer layer's face away
-            s, c, span = _boss(c0, u, -T / 2, T / 2, st, pul, side=1 if SPHERE_LAYER[name] else -1)
+            s, c, span = _boss(c0, u, -T / 2, T / 2, st, pul, side=1 if layer else -1)
             solids += s
             cuts += c
             ends.append(JointEnd(j, c0, u, span))
@@ -247,8 +259,8 @@ def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: di
             foot_pt = np.array([design.limb.foot_ext, 0.0, 0.0])
             e1 = S.unit(np.cross(n, uA))
             arc_pts = [centre + r * (math.cos(t) * uA + math.sin(t) * e1) for t in np.linspace(0, ang, 13)]
-            r_s = strut_radius(design, st)
-            p_s = _strut_start(arc_pts, centre, r_s, _other_link_points(design, st, axes, rays, home))
+            r_s = strut_radius(design, st, max(extra.values(), default=0))
+            p_s = _strut_start(arc_pts, centre, r_s, _other_link_points(design, st, axes, rays, home, extra))
             p_k = centre + r_s * S.unit(p_s - centre)  # the strut's knee, outside every link
             solids.append(S.straight_bar(p_s, p_k, n, T, W))
             solids.append(S.cylinder(p_k, n, W / 2, -T / 2, T / 2, st.segments))
@@ -263,7 +275,7 @@ def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: di
     return out
 
 
-def _other_link_points(design, st, axes, rays, home):
+def _other_link_points(design, st, axes, rays, home, extra):
     """Points along links 1, 3 and 4 (arcs and bosses) in link 2's frame at the home pose."""
     if home is None:
         return None
@@ -273,7 +285,7 @@ def _other_link_points(design, st, axes, rays, home):
         pA, zA, pB, zB = axes[k]
         rA, rB = rays[k]
         uA, uB = rA * zA, rB * zB
-        r = sphere_radius(design, st, SPHERE_LAYER[k])
+        r = sphere_radius(design, st, SPHERE_LAYER[k] + extra.get(k, 0))
         ang = math.acos(float(np.clip(np.dot(uA, uB), -1.0, 1.0)))
         n = np.cross(uA, uB)
         e1 = S.unit(np.cross(S.unit(n), uA)) if np.linalg.norm(n) > 1e-9 else S.any_perpendicular(uA)

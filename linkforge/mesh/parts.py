@@ -21,6 +21,7 @@ from linkforge.mesh import solids as S
 from linkforge.mesh.body import HIP_MODULE_HALF, build_body, hip_module_centres, hip_points
 from linkforge.mesh.bom import LIMBS, bill_of_hardware, material_row
 from linkforge.mesh.checks import check_design, check_part, check_wall_probe, check_walls
+from linkforge.mesh.clean import stl_safe
 from linkforge.mesh.contact import CONTACT_VOLUME, contact_range, first_contact, intersection_volume
 from linkforge.mesh.errors import InterferenceError
 from linkforge.mesh.hip import build_hip
@@ -83,7 +84,9 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
     limb = CoaxialLimb(design.limb)
     axes = link_axes(limb)
     home = limb_frames(limb)
-    links = build_links(design, axes, st, home)
+    coarse_st = replace(st, segments=max(12, st.segments // 2))
+    extra, coarse = _crossing_layers(design, axes, coarse_st, home)
+    links = build_links(design, axes, st, home, extra)
 
     inner_y = _inner_stack_y(links, home)
     hip_solid, (mod_c, mod_half) = build_hip(design, st, inner_y)
@@ -95,8 +98,9 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
         hub, hub_r = build_hub(design, st)
         solids["wheel"] = hub
 
-    meshes = {k: S.to_trimesh(v) for k, v in solids.items()}
-    body_meshes = {"body_front": S.to_trimesh(front), "body_rear": S.to_trimesh(rear)}
+    meshes = {k: stl_safe(S.to_trimesh(v), k) for k, v in solids.items()}
+    body_meshes = {"body_front": stl_safe(S.to_trimesh(front), "body_front"),
+                   "body_rear": stl_safe(S.to_trimesh(rear), "body_rear")}
     wall = MATERIALS[design.material].min_wall
     for k, sol, m in [(k, solids[k], meshes[k]) for k in solids] + [
             ("body_front", front, body_meshes["body_front"]), ("body_rear", rear, body_meshes["body_rear"])]:
@@ -107,8 +111,8 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
     if design.limb.wheel:
         frames["wheel"] = wheel_pose(design, st)
     _check_home(design, limb, solids, home, front, rear, frames)
-    coarse_st = replace(st, segments=max(12, st.segments // 2))
-    coarse = build_links(design, axes, coarse_st, home)
+    if extra:
+        coarse = build_links(design, axes, coarse_st, home, extra)
     t_lo, t_hi, stops = contact_range(limb, {k: solids[k] for k in LINKS}, {k: coarse[k].solid for k in LINKS})
     lim = limb.default_limits()
     th_home = limb.home[0]
@@ -137,6 +141,21 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
         parts[k] = Part(k, m, "base", None, design.material, None)
     return Parts(design, parts, bodies, visuals, collisions, joint_limits, st, collision, frames,
                  bill_of_hardware(design, st), stops, notes, cache)
+
+
+def _crossing_layers(design, axes, coarse_st, home) -> tuple[dict[str, int], dict[str, LinkSolid]]:
+    """Extra layers for loops whose opposite links cross at home (the antiparallelogram): two
+    layers suffice at every joint, but crossing opposite links then share one; the later link of
+    such a pair moves one layer further out."""
+    links = build_links(design, axes, coarse_st, home)
+    placed = {k: S.place(links[k].solid, home[k]) for k in LINKS}
+    extra = {}
+    for p, q in (("link1", "link3"), ("link2", "link4")):
+        if intersection_volume(placed[p], placed[q]) > CONTACT_VOLUME:
+            extra[q] = 1
+    if extra:
+        log.info("opposite links cross at home: moving %s one layer out", ", ".join(extra))
+    return extra, links
 
 
 def _inner_stack_y(links: dict[str, LinkSolid], home: dict) -> float:

@@ -152,9 +152,9 @@ def to_trimesh(m: mf.Manifold) -> trimesh.Trimesh:
 
 
 def from_trimesh(mesh: trimesh.Trimesh) -> mf.Manifold:
-    m = mf.Manifold(mf.Mesh64(vert_properties=np.ascontiguousarray(mesh.vertices, dtype=float),
-                              tri_verts=np.ascontiguousarray(mesh.faces, dtype=np.uint64)))
-    return m
+    v = np.array(mesh.vertices, dtype=np.float64, order="C").view(np.ndarray)
+    f = np.array(mesh.faces, dtype=np.uint64, order="C").view(np.ndarray)
+    return mf.Manifold(mf.Mesh64(vert_properties=v, tri_verts=f))
 
 
 def mirror_z(mesh: trimesh.Trimesh) -> trimesh.Trimesh:

@@ -1,0 +1,59 @@
+"""Unprintable designs are refused with one line, before anything is written."""
+
+from dataclasses import replace
+
+import pytest
+from click.testing import CliRunner
+
+from linkforge.build import build
+from linkforge.design import design
+from linkforge.errors import LinkforgeError
+from linkforge.mesh import InterferenceError, PartSettings, UnprintableError, build_parts
+
+
+@pytest.mark.parametrize("make,settings,err,words", [
+    (lambda: replace(design(type="bennett"), link_thickness=0.2), None, UnprintableError,
+     "link_thickness = 200 mm is greater than the link length"),
+    (lambda: design(type="bennett"), PartSettings(bearing="625ZZ"), UnprintableError,
+     "bearing = 625ZZ (16 mm outer) is larger than its boss"),
+    (lambda: replace(design(type="planar"), link_thickness=0.004), None, UnprintableError,
+     "is deeper than its boss"),
+    (lambda: design(type="bennett").with_limb(hip_offset=0.01), None, InterferenceError,
+     "intersect at the home pose"),
+    (lambda: design(type="bennett").with_limb(foot_ext=0.05), None, InterferenceError,
+     "parts link2 and link3 intersect at the home pose"),
+    (lambda: design(type="spherical"), PartSettings(sphere_radius=0.02), UnprintableError,
+     "the two joint bosses of the link would overlap"),
+])
+def test_refusals_are_one_line_linkforge_errors(make, settings, err, words):
+    with pytest.raises(err) as info:
+        build_parts(make(), settings=settings)
+    msg = str(info.value)
+    assert isinstance(info.value, LinkforgeError)
+    assert words in msg and "\n" not in msg
+
+
+def test_a_refused_build_writes_nothing(tmp_path):
+    out = tmp_path / "out"
+    with pytest.raises(InterferenceError):
+        build(design(type="bennett").with_limb(foot_ext=0.05), out, formats="stl")
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_refusal_is_one_line_and_exit_code_2(tmp_path):
+    from linkforge.cli import cli
+
+    out = tmp_path / "out"
+    # alpha = 85 deg: the home pose is folded to theta1 = 173 deg, where links 1 and 4 overlap
+    r = CliRunner().invoke(cli, ["build", "--type", "bennett", "--alpha", "85", "--formats", "stl",
+                                 "--out", str(out)])
+    assert r.exit_code == 2, r.output
+    lines = [ln for ln in r.output.strip().splitlines() if "error" in ln]
+    assert len(lines) == 1 and "intersect at the home pose" in lines[0]
+    assert not out.exists()
+
+
+def test_unknown_collision_mode_is_refused():
+    with pytest.raises(LinkforgeError, match="collision = 'convex' is unknown"):
+        build_parts(design(type="planar"), collision="convex")
