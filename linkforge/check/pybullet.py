@@ -37,7 +37,7 @@ FOOT_BOUND = 1e-3  # m
 DRIFT_BOUND = 1e-3  # m
 PASSIVE_TIME = 10.0  # s
 DT = 1.0 / 240.0  # s, PyBullet's default step
-SOLVER_ITERATIONS = 100
+SOLVER_ITERATIONS = 300  # Bullet's default 50 leaves the loop 1e-4 m open on the spherical limb
 POSITION_GAIN = 0.3  # PyBullet POSITION_CONTROL gains (dimensionless, per step)
 VELOCITY_GAIN = 1.0
 SIM = "pybullet"
@@ -254,6 +254,7 @@ def _passive(p, client: int, urdf_dir: Path, legs) -> list:
     rb.drive({j: 0.0 for lg in rb.legs.values() for j in lg["motor_joints"]})
     settle = int(round(2.0 / DT))
     f2 = {}
+    home = {leg: rb.foot_in_base(leg) for leg in legs}
     for k in range(n):
         p.stepSimulation(physicsClientId=client)
         if k == settle:
@@ -262,10 +263,11 @@ def _passive(p, client: int, urdf_dir: Path, legs) -> list:
     for leg in legs:
         f = rb.foot_in_base(leg)
         creep = float(np.linalg.norm(f - f2[leg])) if np.all(np.isfinite(f)) else float("nan")
+        sag = float(np.linalg.norm(f - home[leg]))
         rows.append(row(SIM, "closed", leg, "passive_drift", drift[leg], DRIFT_BOUND, "m",
                         note=f"{PASSIVE_TIME:g} s, body fixed, gravity off, motors free"))
         rows.append(row(SIM, "closed", leg, "hold_creep", creep, DRIFT_BOUND, "m",
-                        note=f"2-{PASSIVE_TIME:g} s holding home under gravity"))
+                        note=f"2-{PASSIVE_TIME:g} s holding home under gravity; sag from home {sag * 1e3:.3f} mm"))
     return rows
 
 

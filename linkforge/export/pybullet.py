@@ -24,6 +24,7 @@ from linkforge.export.urdf import find_urdf, rpy_matrix
 
 CLOSURE_SPAN = 0.03  # m, distance between the two point constraints along the closure axis
 CLOSURE_FORCE = 1e4  # N, the constraint solver's force limit per point constraint
+CLOSURE_ERP = 0.2  # error reduction per step of the closure constraints
 INSTALL = "pip install pybullet"
 
 
@@ -42,6 +43,7 @@ class Loaded:
     constraints: list = field(default_factory=list)  # (closure name, constraint id)
     sidecar: dict = field(default_factory=dict)
     urdf: Path | None = None
+    com_inv: dict = field(default_factory=dict)  # link index -> inverse of its COM frame in the link frame
 
 
 def _com_frame(p, body: int, link: int, client: int):
@@ -106,7 +108,7 @@ def _close(p, lo: Loaded, c: dict) -> list[int]:
             pts.append(_in_com(p, lo.body, idx, lo.client, pt))
         cid = p.createConstraint(lo.body, ia, lo.body, ib, p.JOINT_POINT2POINT, [0, 0, 0], pts[0], pts[1],
                                  physicsClientId=lo.client)
-        p.changeConstraint(cid, maxForce=CLOSURE_FORCE, physicsClientId=lo.client)
+        p.changeConstraint(cid, maxForce=CLOSURE_FORCE, erp=CLOSURE_ERP, physicsClientId=lo.client)
         ids.append(cid)
     return ids
 
@@ -127,10 +129,12 @@ def link_pose(p, lo: Loaded, link: str) -> np.ndarray:
     T = np.eye(4)
     T[:3, :3] = np.asarray(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
     T[:3, 3] = pos
-    c, R = _com_frame(p, lo.body, i, lo.client)
-    C = np.eye(4)
-    C[:3, :3], C[:3, 3] = R, c
-    return T @ np.linalg.inv(C)
+    if i not in lo.com_inv:
+        c, R = _com_frame(p, lo.body, i, lo.client)
+        C = np.eye(4)
+        C[:3, :3], C[:3, 3] = R, c
+        lo.com_inv[i] = np.linalg.inv(C)
+    return T @ lo.com_inv[i]
 
 
 SCRIPT = '''"""Load {robot} in PyBullet with its loops closed (written by linkforge; needs only pybullet, numpy).

@@ -276,3 +276,10 @@ def find_urdf(directory: Path) -> tuple[Path, dict]:
 @register("urdf", "URDF tree from xacro templates, closure sidecar JSON and URDF+ <loop> variant")
 def export_urdf(ctx, out: Path) -> list[Path]:
     return write_urdf(ctx.model, Path(out) / "urdf")
+
+
+@register("open-chain-urdf", "Pseudo-open-chain URDF (no loops; for Isaac Gym), in open_chain/urdf/")
+def export_open_chain_urdf(ctx, out: Path) -> list[Path]:
+    from linkforge.export.open_chain import open_chain_model
+
+    return write_urdf(open_chain_model(ctx), Path(out) / "open_chain" / "urdf")

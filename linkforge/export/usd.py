@@ -117,6 +117,8 @@ class _Writer:
             self.closure(c)
 
     def meshes(self) -> None:
+        from pxr import Vt
+
         if not self.model.meshes:
             return
         self.stage.CreateClassPrim(self.path("meshes"))
@@ -126,9 +128,9 @@ class _Writer:
             mesh = self.UsdGeom.Mesh(prim)
             v = np.asarray(m.vertices, dtype=float)
             f = np.asarray(m.faces, dtype=int)
-            mesh.CreatePointsAttr([self.Gf.Vec3f(*map(float, p)) for p in v])
-            mesh.CreateFaceVertexCountsAttr([3] * len(f))
-            mesh.CreateFaceVertexIndicesAttr([int(i) for i in f.reshape(-1)])
+            mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(v, dtype=np.float32)))
+            mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(f), 3, dtype=np.int32)))
+            mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(np.ascontiguousarray(f.reshape(-1), dtype=np.int32)))
             mesh.CreateSubdivisionSchemeAttr(self.UsdGeom.Tokens.none)
             lo, hi = v.min(axis=0), v.max(axis=0)
             mesh.CreateExtentAttr([self.vec3f(lo), self.vec3f(hi)])
@@ -271,3 +273,10 @@ def write_usd(model, out: Path) -> list[Path]:
 @register("usd", "USD (.usda) with UsdPhysics: articulation, drives, loop-cut joint excluded from the articulation")
 def export_usd(ctx, out: Path) -> list[Path]:
     return write_usd(ctx.model, Path(out) / "usd")
+
+
+@register("open-chain-usd", "Pseudo-open-chain USD (no loops), in open_chain/usd/")
+def export_open_chain_usd(ctx, out: Path) -> list[Path]:
+    from linkforge.export.open_chain import open_chain_model
+
+    return write_usd(open_chain_model(ctx), Path(out) / "open_chain" / "usd")
