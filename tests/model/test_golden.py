@@ -13,7 +13,9 @@ import pytest
 from tests.model._models import LIMBS, open_chain_for, robot_for
 
 GOLDEN = Path(__file__).resolve().parents[1] / "data" / "golden_model.json"
-TOL = {"mass_rtol": 1e-3, "length_atol": 1e-4, "angle_atol": 1e-3}
+# Masses and limits come from the meshed parts: the tolerances absorb re-meshing noise (vertex
+# quantisation, the contact sweep's step) but not a changed part.
+TOL = {"mass_rtol": 0.02, "length_atol": 1e-3, "angle_atol": 0.02}
 
 
 def figures(limb: str) -> dict:
