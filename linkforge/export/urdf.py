@@ -59,6 +59,12 @@ def rpy_matrix(r: np.ndarray) -> np.ndarray:
     ])
 
 
+def floats(v) -> list[float]:
+    """JSON numbers of a vector, with round-off below 1e-15 written as 0."""
+    arr = np.atleast_1d(np.asarray(v, dtype=float))
+    return [0.0 if abs(x) < 1e-15 else float(x) for x in arr]
+
+
 def pose_strings(T: np.ndarray) -> dict:
     return {"xyz": fmt(T[:3, 3]), "rpy": fmt(rpy(T[:3, :3]))}
 
@@ -188,10 +194,8 @@ def closure_doc(model, urdf_name: str) -> dict:
             "type": c.type,
             "links": [c.body_a, c.body_b],
             "frames": [
-                {"link": c.body_a, "xyz": [float(v) for v in c.frame_a[:3, 3]],
-                 "rpy": [float(v) for v in rpy(c.frame_a[:3, :3])]},
-                {"link": c.body_b, "xyz": [float(v) for v in c.frame_b[:3, 3]],
-                 "rpy": [float(v) for v in rpy(c.frame_b[:3, :3])]},
+                {"link": c.body_a, "xyz": floats(c.frame_a[:3, 3]), "rpy": floats(rpy(c.frame_a[:3, :3]))},
+                {"link": c.body_b, "xyz": floats(c.frame_b[:3, 3]), "rpy": floats(rpy(c.frame_b[:3, :3]))},
             ],
             "axis": [0.0, 0.0, 1.0],
             "leg": c.leg,
@@ -212,13 +216,13 @@ def closure_doc(model, urdf_name: str) -> dict:
             for a in model.actuators
         ],
         "legs": [
-            {"name": lg.name, "hip_point": [float(v) for v in lg.hip_point], "mirrored": bool(lg.mirrored),
+            {"name": lg.name, "hip_point": floats(lg.hip_point), "mirrored": bool(lg.mirrored),
              "motor_joints": list(lg.motor_joints), "foot_site": lg.foot_site}
             for lg in model.legs
         ],
         "sites": [
             {"name": s.name, "link": s.body, "kind": s.kind, "radius": float(s.radius),
-             "xyz": [float(v) for v in s.pose[:3, 3]], "rpy": [float(v) for v in rpy(s.pose[:3, :3])]}
+             "xyz": floats(s.pose[:3, 3]), "rpy": floats(rpy(s.pose[:3, :3]))}
             for s in model.sites
         ],
     }
