@@ -237,6 +237,7 @@ class LimbDesign:
     foot_ext: float = 0.171  # m, facts.md: foot point 0.171 m from the distal joint's axis (repository)
     hip_offset: float = 0.045  # m, co-axial module width outboard of the hip motor (XM430 depth 34 mm + clutch)
     home_height: float = 0.26  # m, standing height of the home pose
+    home_lateral: float | None = None  # m, the foot's offset outboard of the hip axis at home (None: natural)
     motor: str = "XM430-W210"
     wheel: bool = False
     wheel_radius: float = 0.04  # m
@@ -247,6 +248,8 @@ class LimbDesign:
         if not (math.isfinite(self.hip_offset) and 0.0 <= self.hip_offset < 0.5):
             raise DesignError(f"hip_offset = {self.hip_offset!r} m is invalid: it must lie in [0, 0.5) m")
         _check_length("home_height", self.home_height)
+        if self.home_lateral is not None and not (math.isfinite(self.home_lateral) and -0.5 < self.home_lateral < 0.5):
+            raise DesignError(f"home_lateral = {self.home_lateral!r} m is invalid: it must lie in (-0.5, 0.5) m")
         from linkforge.design.hardware import MOTORS
 
         for name in (self.motor, self.wheel_motor):

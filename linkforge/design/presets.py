@@ -15,13 +15,20 @@ from linkforge.errors import DesignError
 PAPER_LENGTH = 0.134  # m
 PAPER_ALPHA_DEG = 45.0  # deg (beta = 135 deg)
 PAPER_FOOT_EXT = 0.171  # m
-# Standing height of the home pose, shared by all three types so that they stand equally tall
-# (the issue asks for heights within 10%; they are equal by construction). 0.26 m is inside every
-# type's reach (Bennett/planar 0.17-0.44 m, spherical 0.21-0.30 m from the co-axial axis).
-HOME_HEIGHT = 0.26  # m
+# Standing height of the home pose (foot below the hip axis), shared by all three types so that they
+# stand equally tall (the issue asks for heights within 10%; they are equal by construction).
+HOME_HEIGHT = 0.30  # m
+# Where the foot stands outboard of the hip axis at home. The skew (Bennett) and spherical loops move
+# the foot along the co-axial axis by about as much as they move it radially (0.2 m at mid-stroke for
+# the paper's limb), which would put the foot 0.26 m outboard and ask the 3 N m hip motor for 2.4 N m
+# just to stand. The hip link is turned at home instead so that the foot stands 0.10 m outboard:
+# footholds still much wider than the body (the paper's reptile-like stance), 0.9 N m at the hip.
+# The planar loop keeps its natural stance (foot in the loop plane, hip angle 0).
+HOME_LATERAL = {"bennett": 0.10, "planar": None, "spherical": 0.10}  # m
 # The spherical limb has zero link lengths; its foot is a point on link 2 at this distance from the
-# common centre, chosen so that the standing height above is in the middle of its radial range.
-SPHERICAL_FOOT_EXT = 0.30  # m
+# common centre, chosen so that the home pose sits mid-way between the loop's two flat (singular)
+# configurations (theta1 = 145 deg) at the shared standing height.
+SPHERICAL_FOOT_EXT = 0.29  # m
 
 PRESETS = ("paper", "paper-planar", "paper-spherical")
 TYPE_OF_PRESET = {"paper": "bennett", "paper-planar": "planar", "paper-spherical": "spherical"}
@@ -55,6 +62,7 @@ def design(
         loop=loop,
         foot_ext=foot_ext_for(loop_type),
         home_height=HOME_HEIGHT,
+        home_lateral=HOME_LATERAL[loop_type],
         wheel=wheel,
         # The wheel-leg robot uses the waterproof XW540-T140 throughout (paper, Method).
         motor="XW540-T140" if wheel else "XM430-W210",

@@ -104,28 +104,36 @@ class CoaxialLimb:
         return np.hypot(f[..., 0], f[..., 1]), f[..., 2]
 
     @cached_property
-    def home(self) -> tuple[float, float]:
-        """(theta1_home, psi4_home): the foot home_height below the co-axial axis, directly under it.
-
-        Of the input angles with that radial distance, the one in (0, pi) with the largest
-        d r / d theta1 (the most stretchable knee) is used.
-        """
-        t, f, df = self._grid
+    def _home3(self) -> tuple[float, float, float]:
+        """(theta1, psi4, hip angle) of the home pose; see `home`."""
+        d = self.design
+        t, f, _ = self._grid
         r = np.hypot(f[:, 0], f[:, 1])
-        g = r - self.design.home_height
+        w = d.hip_offset
+        if d.home_lateral is None:
+            val, goal, what = r, d.home_height, "from the co-axial axis"
+        else:
+            val = np.hypot(w + f[:, 2], r)
+            goal, what = float(np.hypot(d.home_height, d.home_lateral)), "from the hip axis origin"
+        g = val - goal
         idx = np.nonzero((np.sign(g[:-1]) != np.sign(g[1:])) & ~singular_mask(self.loop, t[:-1]))[0]
         if idx.size == 0:
             raise DesignError(
-                f"home_height = {self.design.home_height:g} m is unreachable: this limb's foot stays "
-                f"{r.min():.3f} to {r.max():.3f} m from the co-axial axis"
+                f"home_height = {d.home_height:g} m is unreachable: this limb's foot stays "
+                f"{val.min():.3f} to {val.max():.3f} m {what}"
             )
+
+        def value(x):
+            fx, _, _ = self._local(x)
+            rx = np.hypot(fx[0], fx[1])
+            return rx if d.home_lateral is None else np.hypot(w + fx[2], rx)
+
         roots = []
         for i in idx:
             lo, hi = t[i], t[i + 1]
             for _ in range(60):
                 mid = 0.5 * (lo + hi)
-                rm, _ = self.radial(mid)
-                if np.sign(rm - self.design.home_height) == np.sign(g[i]):
+                if np.sign(value(mid) - goal) == np.sign(g[i]):
                     lo = mid
                 else:
                     hi = mid
@@ -133,11 +141,32 @@ class CoaxialLimb:
         roots = np.array(roots)
         inside = roots[(roots > 0) & (roots < np.pi)]
         pick = inside if inside.size else roots
-        slopes = np.abs(np.gradient(r)[np.searchsorted(t, pick).clip(0, _GRID - 1)])
+        slopes = np.abs(np.gradient(val)[np.searchsorted(t, pick).clip(0, _GRID - 1)])
         th1 = float(pick[np.argmax(slopes)])
         f0, _, _ = self._local(th1)
         psi4 = float(-np.arctan2(f0[1], f0[0]))
-        return th1, psi4
+        hip = 0.0
+        if d.home_lateral is not None:
+            r0 = float(np.hypot(f0[0], f0[1]))
+            hip = float(np.arctan2(-d.home_height, d.home_lateral) - np.arctan2(-r0, w + f0[2]))
+        return th1, psi4, hip
+
+    @property
+    def home(self) -> tuple[float, float]:
+        """(theta1_home, psi4_home) of the home pose.
+
+        With home_lateral None the foot stands home_height below the co-axial axis, directly under
+        it, with the hip angle at 0. With home_lateral given, the foot stands home_height below the
+        hip axis and home_lateral outboard of it, directly under the hip point, and the hip link
+        is turned by `hip_home` about x to get it there. Of the input angles that reach, the one
+        in (0, pi) with the steepest reach (the most stretchable knee) is used.
+        """
+        return self._home3[:2]
+
+    @property
+    def hip_home(self) -> float:
+        """The hip link's angle about x at the home pose (motor angle q0 = 0 there), radians."""
+        return self._home3[2]
 
     # ---- motors to foot ------------------------------------------------------------------
     def theta1(self, q) -> np.ndarray:
@@ -166,7 +195,7 @@ class CoaxialLimb:
         F = (Rz @ f[..., None])[..., 0]
         o = np.array([0.0, self.design.hip_offset, 0.0])
         pH = o + F @ R_L.T
-        c0, s0 = np.cos(q[..., 0]), np.sin(q[..., 0])
+        c0, s0 = np.cos(q[..., 0] + self.hip_home), np.sin(q[..., 0] + self.hip_home)
         Rx = np.zeros(q.shape[:-1] + (3, 3))
         Rx[..., 0, 0], Rx[..., 1, 1], Rx[..., 1, 2], Rx[..., 2, 1], Rx[..., 2, 2] = 1.0, c0, -s0, s0, c0
         foot = (Rx @ pH[..., None])[..., 0]
@@ -244,14 +273,14 @@ class CoaxialLimb:
             n = int(np.nonzero(singular_mask(self.loop, th1))[0][0])
             raise SingularityError(
                 f"foot = {flat[n].round(4).tolist()} m is singular: it needs the flat loop theta1 = "
-                f"{np.degrees(th1[n]):.4g} deg; theta1 must lie in (0, 180) or (180, 360) deg"
+                f"{180 * round(float(th1[n]) / np.pi) % 360:g} deg; theta1 must lie in (0, 180) or (180, 360) deg"
             )
         fl, _, _ = self._local(th1)
         Fy = -flat[:, 0]
         Fx = np.sqrt(np.maximum(fl[:, 0] ** 2 + fl[:, 1] ** 2 - Fy**2, 0.0))
         psi4 = np.arctan2(Fy, Fx) - np.arctan2(fl[:, 1], fl[:, 0])
         yH, zH = w + fl[:, 2], -Fx
-        q0 = np.arctan2(flat[:, 2], flat[:, 1]) - np.arctan2(zH, yH)
+        q0 = np.arctan2(flat[:, 2], flat[:, 1]) - np.arctan2(zH, yH) - self.hip_home
         qA = psi4 - self.home[1]
         qB = th1 - self.home[0] + qA
         q = np.angle(np.exp(1j * np.stack([q0, qA, qB], axis=-1)))
@@ -306,7 +335,7 @@ def limb_frames(limb: CoaxialLimb, q=(0.0, 0.0, 0.0)) -> dict[str, np.ndarray]:
     sol = limb.loop_solution(q)
     th = sol.theta
     a, al = limb._a, limb._alpha
-    c0, s0 = np.cos(q[0]), np.sin(q[0])
+    c0, s0 = np.cos(q[0] + limb.hip_home), np.sin(q[0] + limb.hip_home)
     hip = np.eye(4)
     hip[1:3, 1:3] = [[c0, -s0], [s0, c0]]
     base_L = np.eye(4)

@@ -10,7 +10,7 @@ from linkforge.mesh import solids as S
 from linkforge.mesh.settings import PartSettings
 
 WALL = 0.003  # m
-HIP_CLEARANCE = 0.008  # m, from the hip point back to the body's front (rear) wall
+HIP_CLEARANCE = 0.021  # m, from the hip point back to the front (rear) wall: clears the module ring (r 18 mm) when the hip link is turned at home
 HIP_MODULE_HALF = np.array([0.02325, 0.01425, 0.017])  # m, XM430 (46.5 x 28.5 x 34 mm) lying along x
 
 
