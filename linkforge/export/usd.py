@@ -198,8 +198,12 @@ class _Writer:
             gp.CreatePurposeAttr(UsdGeom.Tokens.guide)
             UsdPhysics.CollisionAPI.Apply(gp.GetPrim())
             if g.kind == "mesh":
+                # "hulls": each mesh is one convex hull already. "mesh": PhysX cannot collide a
+                # moving body's triangle mesh, so it decomposes it into convex pieces.
                 mc = UsdPhysics.MeshCollisionAPI.Apply(gp.GetPrim())
-                mc.CreateApproximationAttr(UsdPhysics.Tokens.convexHull)
+                exact = getattr(self.model, "collision", "primitives") == "mesh"
+                mc.CreateApproximationAttr(UsdPhysics.Tokens.convexDecomposition if exact
+                                           else UsdPhysics.Tokens.convexHull)
 
     # ---- joints --------------------------------------------------------------------------
     def _frames(self, joint, T0: np.ndarray, T1: np.ndarray) -> None:
