@@ -8,6 +8,8 @@
   excluded_joints     per leg, joints with physics:excludeFromArticulation = true: 1 per loop
                       (0 in the open chain), none of them driven
   drives              joints with an angular DriveAPI, == the design's motors (12, 16 with wheels)
+  unfiltered_leg_pairs  per leg, pairs of its bodies PhysX would let collide (neither jointed nor in a
+                      FilteredPairsAPI), == 0: the loop's links touch by design
   joint_frame_error   max over joints of |body0 * localPose0 - body1 * localPose1| at the authored
                       pose (position, m, plus the joint axes' misalignment times 0.1 m), < 1e-6
 """
@@ -84,6 +86,24 @@ def joint_frame_error(stage) -> tuple[float, str]:
     return worst, where
 
 
+def _contact_pairs(stage, bodies, joints, UsdPhysics) -> list[tuple[str, str]]:
+    """Pairs of rigid bodies PhysX would let collide: neither joined by a joint (PhysX filters
+    jointed bodies unless physics:collisionEnabled) nor named in a FilteredPairsAPI."""
+    skip = set()
+    for p in joints:
+        j = UsdPhysics.Joint(p)
+        t = [str(x) for x in (*j.GetBody0Rel().GetTargets(), *j.GetBody1Rel().GetTargets())]
+        if len(t) == 2 and not j.GetCollisionEnabledAttr().Get():
+            skip.add(frozenset(t))
+    for b in bodies:
+        if b.HasAPI(UsdPhysics.FilteredPairsAPI):
+            for t in UsdPhysics.FilteredPairsAPI(b).GetFilteredPairsRel().GetTargets():
+                skip.add(frozenset((str(b.GetPath()), str(t))))
+    paths = [str(b.GetPath()) for b in bodies]
+    return [(a.rsplit("/", 1)[-1], c.rsplit("/", 1)[-1]) for i, a in enumerate(paths) for c in paths[i + 1:]
+            if frozenset((a, c)) not in skip]
+
+
 def check_stage(path: Path, variant: str, legs, motors: int, loops_per_leg: int) -> list:
     Gf, Usd, UsdGeom, UsdPhysics, _ = _pxr()
     stage = Usd.Stage.Open(str(path))
@@ -125,6 +145,11 @@ def check_stage(path: Path, variant: str, legs, motors: int, loops_per_leg: int)
                         note=", ".join(ex) + (f"; driven: {', '.join(bad)}" if bad else "")))
         if bad:
             rows.append(row(SIM, variant, leg, "driven_excluded_joints", len(bad), 0, "", "=="))
+    pairs = _contact_pairs(stage, bodies, joints, UsdPhysics)
+    for leg in legs:
+        open_pairs = [f"{a}-{b}" for a, b in pairs if a.startswith(f"{leg}_") and b.startswith(f"{leg}_")]
+        rows.append(row(SIM, variant, leg, "unfiltered_leg_pairs", len(open_pairs), 0, "", "==",
+                        note=", ".join(open_pairs[:3]) or "the leg's bodies never collide with each other"))
     err, where = joint_frame_error(stage)
     rows.append(row(SIM, variant, "robot", "joint_frame_error", err, FRAME_BOUND, "m",
                     note=f"{len(joints)} joints, worst {where.rsplit('/', 1)[-1]}"))

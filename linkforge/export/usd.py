@@ -9,9 +9,11 @@ Layout (Z up, metres, kilograms; defaultPrim = the robot):
         /visuals/<geom>           Mesh (referencing /<robot>/meshes/<asset>) or primitive
         /collisions/<geom>        Cube/Sphere/Cylinder/Capsule/Mesh with CollisionAPI (purpose guide)
         /<site>                   Xform (foot frames)
+                                  FilteredPairsAPI: a leg's bodies never collide with each other
       /joints/<joint>             RevoluteJoint (axis Z of the joint frame); actuated ones with an
                                   angular DriveAPI (stiffness/damping per degree, maxForce)
       /joints/<closure>           RevoluteJoint with physics:excludeFromArticulation = true, no drive
+                                  (joints also carry PhysxJointAPI armature / friction / max speed)
       /meshes/<asset>             `class` Mesh prims (not rendered), referenced by the visuals
 Bodies are siblings (no nested rigid bodies), posed at home with the base at base_height. USD
 angles are degrees, so drive gains are converted from the model's per-radian figures.
@@ -115,6 +117,21 @@ class _Writer:
                 self.joint(j)
         for c in self.model.closures:
             self.closure(c)
+        self.filter_leg_contacts()
+
+    def filter_leg_contacts(self) -> None:
+        """A leg's links never collide with each other (they touch by design at their joints; the
+        MJCF does the same): FilteredPairsAPI on each leg body names the leg's other bodies.
+        Jointed pairs are filtered by PhysX already (physics:collisionEnabled defaults to false)."""
+        legs: dict = {}
+        for b in self.model.bodies:
+            if b.leg is not None or (not self.model.floating and b.name != self.model.root):
+                legs.setdefault(b.leg, []).append(b.name)
+        for names in legs.values():
+            for i, n in enumerate(names[:-1]):
+                prim = self.stage.GetPrimAtPath(self.path(n))
+                api = self.UsdPhysics.FilteredPairsAPI.Apply(prim)
+                api.CreateFilteredPairsRel().SetTargets([self.Sdf.Path(self.path(o)) for o in names[i + 1:]])
 
     def meshes(self) -> None:
         from pxr import Vt
@@ -237,6 +254,8 @@ class _Writer:
         js.CreateBody1Rel().SetTargets([self.Sdf.Path(self.path(j.child))])
         self._frames(js, j.origin @ A, A)
         act = next((a for a in self.model.actuators if a.joint == j.name), None)
+        if j.type != "fixed":
+            self.physx_joint(js.GetPrim(), j, act)
         if act is not None and j.type != "fixed":
             drive = UsdPhysics.DriveAPI.Apply(js.GetPrim(), UsdPhysics.Tokens.angular)
             drive.CreateTypeAttr(UsdPhysics.Tokens.force)
@@ -247,6 +266,19 @@ class _Writer:
                 drive.CreateTargetPositionAttr(float(self.model.home.get(j.name, 0.0) / DEG))
             else:
                 drive.CreateTargetVelocityAttr(0.0)
+
+    def physx_joint(self, prim, j, act) -> None:
+        """PhysX's joint attributes (PhysxSchema.PhysxJointAPI, which usd-core does not ship, so
+        they are authored by name): the reflected rotor inertia, friction, and the motor's speed."""
+        if not (j.armature or j.frictionloss or act is not None):
+            return
+        Sdf = self.Sdf
+        prim.AddAppliedSchema("PhysxJointAPI")
+        prim.CreateAttribute("physxJoint:armature", Sdf.ValueTypeNames.Float).Set(float(j.armature))
+        prim.CreateAttribute("physxJoint:jointFriction", Sdf.ValueTypeNames.Float).Set(float(j.frictionloss))
+        if act is not None:
+            prim.CreateAttribute("physxJoint:maxJointVelocity", Sdf.ValueTypeNames.Float).Set(
+                float(act.velocity_limit / DEG))  # deg/s
 
     def closure(self, c) -> None:
         UsdPhysics = self.UsdPhysics

@@ -58,7 +58,8 @@ def test_pybullet_dof_check_sees_missing_closures(builds, tmp_path):
 
 
 def test_usd_check_fails_on_broken_stage(builds, tmp_path):
-    """A loop-cut joint kept in the articulation, a massless body and a moved joint frame all fail."""
+    """A loop-cut joint kept in the articulation, a massless body, a moved joint frame and a leg
+    whose links may collide with each other all fail, and nothing else does."""
     from pxr import Gf, Usd, UsdPhysics
 
     from linkforge.check.usd import check_stage
@@ -72,9 +73,11 @@ def test_usd_check_fails_on_broken_stage(builds, tmp_path):
     UsdPhysics.MassAPI(stage.GetPrimAtPath(root.AppendPath("RR_link1"))).GetMassAttr().Set(0.0)
     j = UsdPhysics.Joint(stage.GetPrimAtPath(root.AppendPath("joints/RL_j2")))
     j.GetLocalPos0Attr().Set(j.GetLocalPos0Attr().Get() + Gf.Vec3f(0.001, 0, 0))
+    UsdPhysics.FilteredPairsAPI(stage.GetPrimAtPath(root.AppendPath("FR_hip"))).GetFilteredPairsRel().ClearTargets(True)
     stage.Save()
     bad = {(r.limb, r.metric) for r in check_stage(path, "closed", LEGS, 12, 1) if r.passed is False}
-    assert bad == {("FL", "excluded_joints"), ("robot", "massless_bodies"), ("robot", "joint_frame_error")}
+    assert bad == {("FL", "excluded_joints"), ("robot", "massless_bodies"), ("robot", "joint_frame_error"),
+                   ("FR", "unfiltered_leg_pairs")}
 
 
 def test_usd_validation_reports_missing_metadata(tmp_path):
