@@ -207,6 +207,9 @@ def validate(cfg: dict) -> None:
         raise ConfigError(f"model = {e['model']!r} is unknown: choose one of {', '.join(MODELS)}")
     if e["backend"] not in BACKENDS:
         raise ConfigError(f"backend = {e['backend']!r} is unknown: choose one of {', '.join(BACKENDS)}")
+    if e["backend"] == "mujoco" and not str(e["device"]).startswith("cpu"):
+        raise ConfigError(f"device = {e['device']!r} is invalid for backend mujoco: it steps on the CPU "
+                          "(use --device cpu, or --backend warp --device cuda)")
     if not isinstance(e["num_envs"], int) or e["num_envs"] < 1:
         raise ConfigError(f"envs = {e['num_envs']!r} is invalid: must be an integer >= 1")
     if cfg["terrain"]["kind"] not in TERRAINS and cfg["terrain"]["kind"] != "custom":

@@ -238,6 +238,7 @@ class LinkforgeEnv(_VecEnvBase):
         self.motor_torque = tau.to(self.device, self.fdtype)
         self.motor_vel = qd_new.to(self.device, self.fdtype)
         self.torque_limit_now = lim.to(self.device, self.fdtype)
+        self.limit_vel = qd.to(self.device, self.fdtype)  # the joint speed the last envelope was taken at
         self.energy_step = energy.to(self.device, self.fdtype)
         self.energy += self.energy_step
         self.episode_length_buf += 1

@@ -11,11 +11,14 @@ from __future__ import annotations
 
 import copy
 import json
+import logging
 from pathlib import Path
 
 import torch
 
 from linkforge.rl.runner import RunError, latest_checkpoint
+
+log = logging.getLogger(__name__)
 
 
 def _resolve(path: Path) -> tuple[str, Path, Path | None]:
@@ -109,4 +112,13 @@ def make_eval_env(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), ter
 
     custom = terrain if isinstance(terrain, Terrain) else None
     cfg = eval_config(env_cfg, num_envs, command, None if custom is not None else terrain, episode_s)
-    return LinkforgeEnv(cfg, terrain=custom, visual=visual, cache_dir=cache_dir)
+    env = LinkforgeEnv(cfg, terrain=custom, visual=visual, cache_dir=cache_dir)
+    want = env_cfg["env"].get("robot_sha256")
+    if want:
+        import hashlib
+
+        have = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
+        if have != want:
+            log.warning("robot model %s differs from the one this policy was trained on (sha256 %s...)",
+                        env.robot_xml, want[:12])
+    return env

@@ -259,6 +259,10 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         # one thread per run on a shared machine: no thread pools spinning against each other
         torch.set_num_threads(int(cfg["env"]["nthread"]))
     env = LinkforgeEnv(cfg, cache_dir=cache_dir)
+    sha = _record_robot(env, out)
+    if not resume:
+        cfg["env"]["robot_sha256"] = sha
+        atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
     dev = cfg["env"]["device"] if cfg["env"]["backend"] == "warp" else device
     trainer = Trainer(env, cfg, out, device=dev)
     if resume:
@@ -276,3 +280,20 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         env.close()
     stats["run_dir"] = str(out)
     return stats
+
+
+def _record_robot(env, out: Path) -> None:
+    """Keep the robot.xml the run trains on (and its sha256) next to the checkpoints: the exporter
+    may change later, and `play` warns when the current build differs from the trained one."""
+    import hashlib
+    import shutil
+
+    src = Path(env.robot_xml)
+    sha = hashlib.sha256(src.read_bytes()).hexdigest()
+    rec = Path(out) / "robot.xml"
+    if not rec.exists():
+        shutil.copyfile(src, rec)
+        atomic_write_text(Path(out) / "robot.sha256", sha + "\n")
+    elif (Path(out) / "robot.sha256").exists() and (Path(out) / "robot.sha256").read_text().strip() != sha:
+        log.warning("the robot model changed since this run started (%s): resuming on the new one", src)
+    return sha

@@ -1,0 +1,41 @@
+"""MuJoCo Warp (on the CPU) against native MuJoCo: two worlds, same model, same start, same torques."""
+
+import numpy as np
+import pytest
+import torch
+
+from linkforge.rl.backends.mujoco_cpu import MujocoCPU
+from linkforge.rl.scene import load_scene, robot_xml_path
+from linkforge.rl.terrain import flat_terrain
+
+
+@pytest.mark.slow
+def test_warp_matches_native_two_worlds(robot_cache):
+    pytest.importorskip("mujoco_warp")
+    from linkforge.rl.backends.warp import WarpBackend
+
+    m, info, _ = load_scene(robot_xml_path("bennett", "closed", robot_cache), flat_terrain())
+    native = MujocoCPU([m], 2, nthread=1)
+    warp = WarpBackend([m], 2, device="cpu")
+    ids = torch.arange(2)
+    qpos = torch.as_tensor(np.stack([info.home_qpos, info.home_qpos]))
+    qpos[:, 2] += torch.tensor([0.01, 0.03], dtype=torch.float64)  # two different drops
+    qvel = torch.zeros(2, m.nv, dtype=torch.float64)
+    qvel[1, 0] = 0.2
+    native.set_state(ids, qpos, qvel)
+    warp.set_state(ids, qpos, qvel)
+    g = torch.Generator().manual_seed(0)
+    qi, vi = torch.as_tensor(info.act_qpos), torch.as_tensor(info.act_dof)
+    target = 0.2 * torch.randn(2, m.nu, generator=g, dtype=torch.float64)
+    for k in range(40):  # 0.2 s: falling onto the ground and pushing with PD torques
+        tau = (20.0 * (target - native.qpos[:, qi]) - 0.5 * native.qvel[:, vi]).clamp(-3, 3)
+        native.step(tau)
+        warp.step(tau.to(torch.float32))
+    assert not warp.unstable().any() and not native.unstable().any()
+    # float32 on the GPU kernels vs float64 natively: trajectories agree to millimetres
+    dpos = (warp.qpos.double() - native.qpos).abs()
+    assert dpos[:, :3].max() < 5e-3, dpos[:, :3]
+    assert dpos[:, 7:].max() < 5e-2
+    # and the two worlds stayed different (the batch is not one world copied)
+    assert (native.qpos[0, 2] - native.qpos[1, 2]).abs() > 1e-4 or (native.qpos[0, 0] - native.qpos[1, 0]).abs() > 1e-4
+    native.close()
