@@ -62,3 +62,21 @@ def _t(p) -> np.ndarray:
     T = np.eye(4)
     T[:3, 3] = p
     return T
+
+
+def tray_boxes(design: RobotDesign) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Exact convex decomposition of the two trays (ignoring bolt holes): (centre, half-extents)
+    of each floor and wall, base frame."""
+    L, H = design.body.length, design.body.height
+    hw = half_width(design)
+    xe = L / 2 - HIP_CLEARANCE
+    out = []
+    for x0, x1 in ((0.0005, xe), (-xe, -0.0005)):
+        cx, hx = (x0 + x1) / 2, (x1 - x0) / 2
+        out.append((np.array([cx, 0.0, -H / 2 + WALL / 2]), np.array([hx, hw, WALL / 2])))  # floor
+        zc, hz = WALL / 2, H / 2 - WALL / 2
+        for sy in (1.0, -1.0):  # side walls
+            out.append((np.array([cx, sy * (hw - WALL / 2), zc]), np.array([hx, WALL / 2, hz])))
+        for xw in (x0 + WALL / 2, x1 - WALL / 2):  # end walls
+            out.append((np.array([xw, 0.0, zc]), np.array([WALL / 2, hw - WALL, hz])))
+    return out

@@ -23,6 +23,7 @@ log = logging.getLogger(__name__)
 class HullSettings:
     threshold: float = 0.05  # coacd concavity threshold
     max_convex_hull: int = 8  # at most this many hulls per part (-1: no limit)
+    preprocess_mode: str = "off"  # the parts are already manifold; coacd's "auto" check can abort on them
     preprocess_resolution: int = 30
     resolution: int = 1000  # coacd sampling resolution
     mcts_iterations: int = 60
@@ -85,7 +86,7 @@ def run_coacd(mesh: trimesh.Trimesh, s: HullSettings) -> list[trimesh.Trimesh]:
     coacd.set_log_level("error")
     m = coacd.Mesh(np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int32))
     parts = coacd.run_coacd(
-        m, threshold=s.threshold, max_convex_hull=s.max_convex_hull,
+        m, threshold=s.threshold, max_convex_hull=s.max_convex_hull, preprocess_mode=s.preprocess_mode,
         preprocess_resolution=s.preprocess_resolution, resolution=s.resolution,
         mcts_iterations=s.mcts_iterations, mcts_max_depth=s.mcts_max_depth, mcts_nodes=s.mcts_nodes,
         seed=s.seed,

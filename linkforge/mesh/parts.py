@@ -18,7 +18,7 @@ from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames, link_axes
 from linkforge.mesh import massprops as MP
 from linkforge.mesh import primitives as P
 from linkforge.mesh import solids as S
-from linkforge.mesh.body import HIP_MODULE_HALF, build_body, hip_module_centres, hip_points
+from linkforge.mesh.body import HIP_MODULE_HALF, build_body, hip_module_centres, hip_points, tray_boxes
 from linkforge.mesh.bom import LIMBS, bill_of_hardware, material_row
 from linkforge.mesh.checks import check_design, check_part, check_wall_probe, check_walls
 from linkforge.mesh.clean import stl_safe
@@ -159,10 +159,11 @@ def _crossing_layers(design, axes, coarse_st, home) -> tuple[dict[str, int], dic
 
 
 def _inner_stack_y(links: dict[str, LinkSolid], home: dict) -> float:
-    """Innermost y (hip frame) of the bosses and pulleys stacked at loop joint 1."""
+    """Innermost y (hip body frame) of the bosses and pulleys stacked at loop joint 1."""
     ys = []
+    inv_hip = np.linalg.inv(home["hip"])
     for k in ("link1", "link4"):
-        T = home[k]
+        T = inv_hip @ home[k]
         for e in links[k].ends:
             if e.joint != "j1":
                 continue
@@ -281,7 +282,9 @@ def _collisions(design, st, mode, links, meshes, body_meshes, mod_c, mod_half, c
     if mode == "hulls":
         for k in names:
             out[k] = [CollisionShape("mesh", np.eye(4), (), h) for h in cache.hulls(meshes[k])]
-        out["base"] = [CollisionShape("mesh", np.eye(4), (), h) for m in body_meshes.values() for h in cache.hulls(m)]
+        # the trays are boxes: their exact convex decomposition is five boxes each (coacd takes
+        # tens of seconds on a hollow tray and returns a coarser answer)
+        out["base"] = [P.box(c, h) for c, h in tray_boxes(design)]
         return out
     r = 0.5 * max(design.link_width, design.link_thickness)
     for k in LINKS:

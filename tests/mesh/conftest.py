@@ -12,7 +12,7 @@ from linkforge.mesh import build_parts
 DESIGNS = [
     ("bennett", 45.0, False), ("bennett", 30.0, False), ("bennett", 60.0, False), ("bennett", 75.0, False),
     ("planar", None, False),
-    ("spherical", 45.0, False), ("spherical", 30.0, False), ("spherical", 60.0, False),
+    ("spherical", 45.0, False), ("spherical", 35.0, False), ("spherical", 60.0, False),
     ("bennett", 45.0, True), ("planar", None, True), ("spherical", 45.0, True),
 ]
 

@@ -77,3 +77,12 @@ def test_is_valid_rejects_bad_inertias():
     assert not MP.is_valid(MassProps(1.0, np.zeros(3), np.diag([1.0, 1.0, 3.0])))  # triangle inequality
     assert not MP.is_valid(MassProps(1.0, np.zeros(3), np.diag([1.0, -1.0, 1.0])))
     assert not MP.is_valid(MassProps(0.0, np.zeros(3), np.eye(3)))
+
+
+def test_tray_boxes_match_the_printed_tray_volume(preset_parts):
+    from linkforge.mesh.body import tray_boxes
+
+    boxes = tray_boxes(preset_parts.design)
+    vol = sum(8 * np.prod(h) for _, h in boxes)
+    printed = preset_parts.parts["body_front"].mesh.volume + preset_parts.parts["body_rear"].mesh.volume
+    assert vol == pytest.approx(printed, rel=0.03)  # the bolt holes and horn passages are the difference

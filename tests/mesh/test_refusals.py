@@ -41,16 +41,19 @@ def test_a_refused_build_writes_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_cli_refusal_is_one_line_and_exit_code_2(tmp_path):
+@pytest.mark.parametrize("args,words", [
+    # alpha = 88 deg: the home pose is folded nearly flat, where links 1 and 4 overlap
+    (["--type", "bennett", "--alpha", "88"], "parts link1 and link4 intersect at the home pose"),
+    (["--type", "planar", "--a", "0.2", "--b", "0.016"], "link length b = 16 mm is shorter than boss_diameter"),
+])
+def test_cli_refusal_is_one_line_and_exit_code_2(tmp_path, args, words):
     from linkforge.cli import cli
 
     out = tmp_path / "out"
-    # alpha = 85 deg: the home pose is folded to theta1 = 173 deg, where links 1 and 4 overlap
-    r = CliRunner().invoke(cli, ["build", "--type", "bennett", "--alpha", "85", "--formats", "stl",
-                                 "--out", str(out)])
+    r = CliRunner().invoke(cli, ["build", *args, "--formats", "stl", "--out", str(out)])
     assert r.exit_code == 2, r.output
     lines = [ln for ln in r.output.strip().splitlines() if "error" in ln]
-    assert len(lines) == 1 and "intersect at the home pose" in lines[0]
+    assert len(lines) == 1 and words in lines[0]
     assert not out.exists()
 
 
