@@ -117,3 +117,20 @@ def test_missing_templates_is_a_linkforge_error(tmp_path):
     model = SimpleNamespace(name="x", bodies=(), joints=(), sites=(), actuators=())
     with pytest.raises(URDFExportError, match="robot.urdf.xacro"):
         render(model, templates=tmp_path)
+
+
+def test_consumer_wrappers_reject_broken_files(builds, tmp_path):
+    """The consumer checks can fail: a joint naming a missing link fails check_urdf, a mesh path
+    that does not resolve fails the yourdfpy check."""
+    from tests.export.consumers import check_urdf, yourdfpy_load
+
+    d = builds("bennett") / "urdf"
+    text = next(p for p in d.glob("*.urdf") if not p.name.endswith("urdfplus.urdf")).read_text()
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(text.replace('<child link="FL_link3"/>', '<child link="nowhere"/>', 1))
+    with pytest.raises(AssertionError, match="check_urdf"):
+        check_urdf(bad)
+    moved = tmp_path / "moved.urdf"  # no meshes/ beside it
+    moved.write_text(text)
+    with pytest.raises(AssertionError):
+        yourdfpy_load(moved, 20)
