@@ -59,10 +59,10 @@ def terrain_from_cfg(tc: dict) -> Terrain:
                         border=tc["border"], seed=tc["seed"], difficulty_scale=tc["difficulty_scale"])
     if kind == "traverse":
         try:
-            from linkforge.bench.traverse import traverse_terrain
+            from linkforge.bench.course import build_course, to_terrain
         except ImportError as exc:
-            raise ConfigError(f"terrain = 'traverse' needs linkforge.bench.traverse ({exc})") from exc
-        return traverse_terrain()
+            raise ConfigError(f"terrain = 'traverse' needs linkforge.bench.course ({exc})") from exc
+        return to_terrain(build_course())
     raise ConfigError(f"terrain = {kind!r} is unknown: choose one of flat, rough, traverse")
 
 

@@ -41,7 +41,9 @@ def export_policy(run, out=None, onnx: bool = False) -> list[Path]:
                           input_names=m.input_names, output_names=m.output_names,
                           dynamic_axes={"obs": {0: "batch"}, "actions": {0: "batch"}}, dynamo=False)
         written.append(target)
-    atomic_write_text(out / "config.json", json.dumps(d["env_cfg"], indent=1) + "\n")
+    cfg = dict(d["env_cfg"])
+    cfg["env"] = dict(cfg["env"], nthread=0)  # the deployed config uses all cores
+    atomic_write_text(out / "config.json", json.dumps(cfg, indent=1) + "\n")
     written.append(out / "config.json")
     meta = {"checkpoint": str(file), "iteration": int(d["iter"]), "obs_dim": int(d["obs_dim"]),
             "num_actions": int(d["num_actions"]), "total_steps": int(d.get("total_steps", 0)),

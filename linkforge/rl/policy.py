@@ -93,6 +93,7 @@ def eval_config(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), terra
     randomization or pushes, no curriculum, and (by default) no time-out within the run."""
     cfg = copy.deepcopy(env_cfg)
     cfg["env"]["num_envs"] = int(num_envs)
+    cfg["env"]["nthread"] = 0  # all cores (a training run may have been limited to share a machine)
     cfg["commands"]["fixed"] = [float(c) for c in command]
     cfg["noise"]["enabled"] = False
     cfg["randomization"]["enabled"] = False

@@ -228,6 +228,13 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
 
     out = Path(out)
     cfg_file = out / "config.json"
+    world = int(os.environ.get("WORLD_SIZE", "1"))
+    if world > 1:
+        # torchrun: one process per GPU, each its own worlds and seed; rank 0 logs and checkpoints
+        rank, local = int(os.environ.get("RANK", "0")), int(os.environ.get("LOCAL_RANK", "0"))
+        if device in ("cuda", "gpu"):
+            device = f"cuda:{local}"
+        seed = int(seed) + rank
     if resume:
         if not cfg_file.exists():
             raise RunError(f"run = {str(out)!r} has no config.json to resume from (start it without --resume)")
@@ -254,6 +261,9 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
     if iterations is not None:
         cfg["train"]["max_iterations"] = int(iterations)
+    if world > 1:
+        cfg["env"]["seed"] = int(seed)
+        cfg["env"]["device"] = device
     torch.manual_seed(int(cfg["env"]["seed"]))
     if int(cfg["env"]["nthread"]) > 0:
         # one thread per run on a shared machine: no thread pools spinning against each other

@@ -58,7 +58,7 @@ def test_train_checkpoint_resume_export(tmp_path, monkeypatch, robot_cache):
         import onnx
 
         onnx.checker.check_model(str(run / "exported" / "policy.onnx"))
-        assert cfg2 == env_cfg
+        assert cfg2["rewards"] == env_cfg["rewards"] and cfg2["env"]["limb"] == env_cfg["env"]["limb"]
     finally:
         env.close()
 

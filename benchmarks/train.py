@@ -1,0 +1,93 @@
+"""Time to walk (issue 5, Performance): wall-clock minutes of training until the flat-terrain policy's
+mean forward speed at a 0.8 m/s command reaches 0.6 m/s with fewer than 5% falls.
+
+Evaluates every checkpoint of a run (each records the training wall time it was written at) on
+`--robots` robots for `--seconds` (fixed command, no noise, no randomization) and prints the table
+and the first checkpoint that walks. Without --run it trains one first:
+
+    .venv/bin/python benchmarks/train.py --run runs/bennett_flat
+    .venv/bin/python benchmarks/train.py --limb bennett --out runs/ttw_bennett   # trains, then measures
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import torch
+
+from linkforge.rl.evaluate import evaluate
+from linkforge.rl.policy import actor_from_checkpoint, make_eval_env
+
+SPEED, TARGET, MAX_FALLS = 0.8, 0.6, 0.05
+
+
+def measure(run: Path, robots: int, seconds: float, every: int = 1, stop_at_first: bool = False) -> list[dict]:
+    cks = sorted((run / "checkpoints").glob("model_*.pt"), key=lambda p: int(p.stem.split("_")[1]))
+    cks = cks[::every] if every > 1 else cks
+    rows, env = [], None
+    for ck in cks:
+        d = torch.load(ck, map_location="cpu", weights_only=False)
+        if env is None:
+            env = make_eval_env(d["env_cfg"], num_envs=robots, command=(SPEED, 0.0, 0.0))
+        net = actor_from_checkpoint(d).as_jit()
+        env.reset()
+        env.unstable_count = 0
+
+        def policy(obs, net=net):
+            with torch.inference_mode():
+                return net(obs["policy"])
+
+        r = evaluate(policy, env, seconds=seconds, warmup_s=2.0)
+        row = {"checkpoint": ck.name, "iteration": int(d["iter"]), "wall_min": float(d.get("wall", 0.0)) / 60,
+               "steps": int(d.get("total_steps", 0)), "forward_speed": r["mean_forward_speed"],
+               "fall_fraction": r["fall_fraction"], "energy_J": r["energy_J"]}
+        row["walks"] = row["forward_speed"] >= TARGET and row["fall_fraction"] < MAX_FALLS
+        rows.append(row)
+        print(f"{row['checkpoint']:>16} it {row['iteration']:>4}  {row['wall_min']:6.1f} min  {row['steps'] / 1e6:5.2f} M steps  "
+              f"vx {row['forward_speed']:+.3f} m/s  falls {100 * row['fall_fraction']:5.1f}%  "
+              f"{'WALKS' if row['walks'] else ''}", flush=True)
+        if stop_at_first and row["walks"]:
+            break
+    if env is not None:
+        env.close()
+    return rows
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--run", type=Path, default=None, help="An existing run directory to measure.")
+    ap.add_argument("--limb", default="bennett")
+    ap.add_argument("--out", type=Path, default=Path("runs/ttw_bennett"))
+    ap.add_argument("--iterations", type=int, default=400)
+    ap.add_argument("--robots", type=int, default=64)
+    ap.add_argument("--seconds", type=float, default=8.0)
+    ap.add_argument("--every", type=int, default=1, help="Measure every n-th checkpoint.")
+    ap.add_argument("--first", action="store_true", help="Stop at the first checkpoint that walks.")
+    ap.add_argument("--json", type=Path, default=None)
+    args = ap.parse_args(argv)
+    run = args.run
+    if run is None:
+        run = args.out
+        subprocess.run([sys.executable, "-m", "linkforge.cli", "train", "--limb", args.limb, "--terrain", "flat",
+                        "--iterations", str(args.iterations), "--out", str(run), "--quiet"], check=True)
+    rows = measure(run, args.robots, args.seconds, args.every, args.first)
+    first = next((r for r in rows if r["walks"]), None)
+    if first:
+        print(f"time to walk: {first['wall_min']:.1f} min of training ({first['steps'] / 1e6:.2f} M robot-steps, "
+              f"{first['checkpoint']}): {first['forward_speed']:.2f} m/s at a {SPEED} m/s command, "
+              f"{100 * first['fall_fraction']:.1f}% falls")
+    else:
+        best = max(rows, key=lambda r: r["forward_speed"]) if rows else None
+        print("time to walk: not reached" + (f"; best {best['forward_speed']:.2f} m/s ({best['checkpoint']}, "
+                                             f"{100 * best['fall_fraction']:.1f}% falls)" if best else ""))
+    if args.json:
+        args.json.write_text(json.dumps(rows, indent=1) + "\n")
+    return rows
+
+
+if __name__ == "__main__":
+    main()
