@@ -9,6 +9,8 @@ Body fixed (useFixedBase) at PyBullet's step (1/240 s):
                  at home: 3 per leg (4 with a wheel)
   passive_drift  max foot displacement over 10 s with gravity off and motors free, from home, < 1 mm
   hold_creep     foot displacement between 2 s and 10 s holding home under gravity, < 1 mm
+Open chain (open_chain/urdf, kinematics only): foot_vs_closed, the foot at the trajectory's motor
+angles mapped through open_chain/mapping.json against the closed loop's, < 1e-6 m; dof 3 per leg.
 Motors are driven with PyBullet's POSITION_CONTROL (an implicit velocity-level PD, stable for light
 links at this step), force limited to the motor's stall torque from the sidecar.
 """
@@ -271,9 +273,58 @@ def _passive(p, client: int, urdf_dir: Path, legs) -> list:
     return rows
 
 
+def check_open_chain(build_dir: Path) -> list:
+    """The open-chain URDF in PyBullet's kinematics: at the check trajectory's motor angles mapped
+    to chain angles through open_chain/mapping.json, each foot is where the closed loop puts it
+    (< 1e-6 m); 3 movable joints per leg (4 with a wheel). [] when the build has no open-chain URDF."""
+    import json
+
+    from linkforge.check.mujoco import OPEN_CHAIN_BOUND, chain_from_mapping
+    from linkforge.model.open_chain import chain_to_motor
+
+    p = _pb()
+    base = Path(build_dir) / "open_chain"
+    if not any((base / "urdf").glob("*.closures.json")) or not (base / "mapping.json").is_file():
+        return []
+    doc = json.loads((base / "mapping.json").read_text())
+    design = load_design(build_dir)
+    limb = CoaxialLimb(design.limb)
+    per_leg = 4 if design.limb.wheel else 3
+    client = _connect()
+    rows = []
+    try:
+        _setup(p, client)
+        rb = _Robot(p, load_robot(base / "urdf", client, fixed_base=True))
+        t = np.arange(0.0, DURATION, 0.01)
+        err = dict.fromkeys(rb.legs, 0.0)
+        qs, chain = {}, {}
+        for leg, lg in rb.legs.items():
+            hip, thigh, knee = lg["motor_joints"]
+            lo, hi = rb.limits(knee)
+            ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo], [0.0, 0.0, hi]]))
+            dd = ends[:, 2] - ends[:, 1]
+            qs[leg] = motor_trajectory(t, rb.limits(hip), rb.limits(thigh), rb.limits(thigh),
+                                       (float(dd.min()), float(dd.max())))
+            chain[leg] = chain_from_mapping(doc, qs[leg])
+        for k in range(len(t)):
+            for leg, lg in rb.legs.items():
+                for name, v in zip(lg["motor_joints"], chain[leg][k], strict=True):
+                    p.resetJointState(rb.lo.body, rb.lo.joints[name], float(v), 0.0, physicsClientId=client)
+            for leg, lg in rb.legs.items():
+                e = rb.foot_in_base(leg) - _expected_foot(limb, lg, qs[leg][k])
+                err[leg] = max(err[leg], float(np.linalg.norm(e)))
+        for leg in rb.legs:
+            rows.append(row(SIM, "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",
+                            note="motor angles through mapping.json, against the closed loop's foot"))
+            rows.append(row(SIM, "open-chain", leg, "dof", rb.leg_dof(leg)[1], per_leg, "", "=="))
+    finally:
+        p.disconnect(physicsClientId=client)
+    return rows
+
+
 @register_checker("pybullet", "PyBullet: URDF + sidecar point constraints driven along the check trajectory")
 def pybullet_checker(build_dir: Path) -> list:
-    return check_closed(build_dir)
+    return check_closed(build_dir) + check_open_chain(build_dir)
 
 
 def has_display() -> bool:

@@ -15,7 +15,8 @@ def test_pybullet_check_passes(builds, limb):
     rows = run_checks(builds(limb), ["pybullet"])
     metrics = {r.metric for r in rows}
     assert {"closure_error", "foot_error", "dof", "passive_drift", "hold_creep"} <= metrics
-    assert sum(r.metric == "dof" for r in rows) == 4
+    assert sum(r.metric == "dof" and r.model == "closed" for r in rows) == 4
+    assert sum(r.metric == "foot_vs_closed" and r.model == "open-chain" for r in rows) == 4
     assert not failed(rows), [(r.limb, r.metric, r.value, r.bound) for r in failed(rows)]
 
 
