@@ -125,12 +125,11 @@ def _joint(j, actuators: dict) -> dict:
     a = actuators.get(j.name)
     effort = f"{a.torque_limit:.6g}" if a else "0"
     velocity = f"{a.velocity_limit:.6g}" if a else f"{PASSIVE_VELOCITY:g}"
-    if j.type == "revolute":
-        lo, hi = j.limits if j.limits is not None else (-np.pi, np.pi)
+    if j.type == "revolute" and j.limits is not None:
+        lo, hi = j.limits
         d["limit"] = {"lower": f"{lo:.10g}", "upper": f"{hi:.10g}", "effort": effort, "velocity": velocity}
-        if j.limits is None:  # URDF has no unlimited revolute joint: make it continuous
-            d["type"] = "continuous"
-    else:  # continuous
+    else:  # continuous, or a revolute joint without limits (URDF's revolute needs them)
+        d["type"] = "continuous"
         d["limit"] = {"effort": effort, "velocity": velocity}
     d["dynamics"] = {"damping": f"{j.damping:.6g}", "friction": f"{j.frictionloss:.6g}"}
     return d
