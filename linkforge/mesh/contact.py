@@ -19,7 +19,7 @@ from linkforge.mesh import solids as S
 log = logging.getLogger(__name__)
 
 CONTACT_VOLUME = 1e-11  # m^3 (0.01 mm^3): numerical floor for "intersection volume > 0"
-SWEEP_STEP = math.radians(5.0)  # coarse step of the sweep
+SWEEP_STEP = math.radians(8.0)  # coarse step of the sweep (contacts persist once made; bisection finds the edge)
 SWEEP_TOL = math.radians(0.1)  # bisection tolerance on the contact angle
 SINGULAR_MARGIN = math.radians(1.0)  # the sweep stops this close to a flat loop
 
