@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 ELSEWHERE = {
-    "mjcf": "MuJoCo compiles it in the MJCF tests",
-    "open-chain": "MuJoCo compiles it in the MJCF tests",
+    "mjcf": "MuJoCo compiles it in tests/model/test_mjcf.py",
+    "open-chain": "MuJoCo compiles it in tests/model/test_mjcf.py and tests/check/test_check.py",
 }
 
 
