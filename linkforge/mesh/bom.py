@@ -58,3 +58,14 @@ def bill_of_hardware(design: RobotDesign, st: PartSettings) -> list[BomRow]:
 def material_row(design: RobotDesign) -> dict:
     m = MATERIALS[design.material]
     return {"name": m.name, "density": m.density, "min_wall": m.min_wall, "source": m.source}
+
+
+def bom_markdown(design: RobotDesign, st: PartSettings | None = None) -> str:
+    """The bill of hardware of one robot as a Markdown table (docs/printing.md embeds it)."""
+    st = st or PartSettings()
+    rows = bill_of_hardware(design, st)
+    out = ["| item | spec | count | unit mass | source |", "|---|---|---:|---:|---|"]
+    for r in rows:
+        mass = "-" if r.unit_mass is None else f"{r.unit_mass * 1000:g} g"
+        out.append(f"| {r.item} | {r.spec} | {r.count} | {mass} | {r.source} |")
+    return "\n".join(out)
