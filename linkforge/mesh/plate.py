@@ -1,6 +1,7 @@
 """Print plates: every part laid flat on a face of its hull, turned to its smallest footprint,
-and packed without overlap inside the bed (shelves; parts that only fit diagonally get diagonal
-plates). Plates are in millimetres, z = 0 on the bed."""
+and packed without overlap inside the bed. Parts that only fit along the bed's diagonal go first,
+one diagonal row per plate; the rest fill every plate bottom-left on a 5 mm grid around the
+outlines already placed (shapely). Plates are in millimetres, z = 0 on the bed."""
 
 from __future__ import annotations
 
@@ -84,33 +85,65 @@ def _fits_diagonal(w, h, bx, by) -> bool:
     return w * c + h * s <= bx + 1e-9 and w * s + h * c <= by + 1e-9
 
 
-def _shelves(items, bx, by, gap):
-    """First-fit shelf packing. items: (name, T, (w, h)). Returns plates: lists of Placement."""
-    plates = []  # each: {"shelves": [[y, height, x_next]], "y_next": float, "items": []}
-    for name, T, (w, h) in sorted(items, key=lambda it: (-it[2][1], -it[2][0])):
-        spot = None
-        for pl in plates:
-            for sh in pl["shelves"]:
-                if h <= sh[1] + 1e-9 and sh[2] + w <= bx + 1e-9:
-                    spot = (pl, sh)
-                    break
-            if spot is None and pl["y_next"] + h <= by + 1e-9:
-                sh = [pl["y_next"], h, 0.0]
-                pl["shelves"].append(sh)
-                pl["y_next"] += h + gap
-                spot = (pl, sh)
-            if spot is not None:
+def _footprint(mesh: trimesh.Trimesh, T: np.ndarray):
+    """The placed part's outline on the bed: convex hull of its vertices projected to z = 0."""
+    import shapely
+
+    v = mesh.convex_hull.vertices @ T[:3, :3].T + T[:3, 3]
+    return shapely.convex_hull(shapely.MultiPoint(v[:, :2]))
+
+
+def _bottom_left(occupied, w, h, bx, by, step):
+    """Lowest, then leftmost grid position where a w x h box clears `occupied`, or None."""
+    import shapely
+
+    xs = np.arange(0.0, bx - w + 1e-9, step)
+    ys = np.arange(0.0, by - h + 1e-9, step)
+    if xs.size == 0 or ys.size == 0:
+        return None
+    if occupied is None:
+        return 0.0, 0.0
+    gx, gy = np.meshgrid(xs, ys)
+    gx, gy = gx.ravel(), gy.ravel()  # row-major: y outer, so the first free one is bottom-left
+    boxes = shapely.box(gx, gy, gx + w, gy + h)
+    shapely.prepare(occupied)
+    free = ~shapely.intersects(occupied, boxes)
+    if not free.any():
+        return None
+    i = int(np.argmax(free))
+    return float(gx[i]), float(gy[i])
+
+
+def _fill(plates, occupied, items, meshes, bx, by, gap, step=5.0):
+    """Place items (largest first) bottom-left into the first plate with room, opening new plates."""
+    import shapely
+
+    for name, T, (w, h) in sorted(items, key=lambda it: -it[2][0] * it[2][1]):
+        placed = False
+        for k in range(len(plates) + 1):
+            if k == len(plates):
+                plates.append([])
+                occupied.append(None)
+            for turn in (False, True):
+                ww, hh = (h, w) if turn else (w, h)
+                pos = _bottom_left(occupied[k], ww, hh, bx, by, step)
+                if pos is None:
+                    continue
+                R = np.eye(4)
+                if turn:  # quarter turn about z, back into the positive quadrant
+                    R[:2, :2] = [[0.0, -1.0], [1.0, 0.0]]
+                    R[0, 3] = h
+                M = np.eye(4)
+                M[:3, 3] = [pos[0], pos[1], 0.0]
+                Tp = M @ R @ T
+                plates[k].append(Placement(name, Tp, (ww, hh)))
+                fp = _footprint(meshes[name], Tp).buffer(gap - 1e-6, join_style="mitre")
+                occupied[k] = fp if occupied[k] is None else shapely.union(occupied[k], fp)
+                placed = True
                 break
-        if spot is None:
-            pl = {"shelves": [[0.0, h, 0.0]], "y_next": h + gap, "items": []}
-            plates.append(pl)
-            spot = (pl, pl["shelves"][0])
-        pl, sh = spot
-        M = np.eye(4)
-        M[:3, 3] = [sh[2], sh[0], 0.0]
-        pl["items"].append(Placement(name, M @ T, (w, h)))
-        sh[2] += w + gap
-    return [pl["items"] for pl in plates]
+            if placed:
+                break
+    return plates
 
 
 def _diagonal(items, bx, by, gap):
@@ -173,7 +206,12 @@ def layout(meshes: dict[str, trimesh.Trimesh], bed=(0.25, 0.25), spacing: float 
                              f"{bx:.0f} x {by:.0f} mm in any orientation: pass a larger bed")
         T, e, on_diagonal = pick
         (diag if on_diagonal else flat).append((name, T, e))
-    return _shelves(flat, bx, by, gap) + _diagonal(diag, bx, by, gap)
+    import shapely
+
+    plates = _diagonal(diag, bx, by, gap)
+    occupied = [shapely.union_all([_footprint(meshes[p.name], p.transform).buffer(gap - 1e-6, join_style="mitre")
+                                   for p in plate]) for plate in plates]
+    return _fill(plates, occupied, flat, meshes, bx, by, gap)
 
 
 def plate_mesh(meshes: dict[str, trimesh.Trimesh], plate: list[Placement]) -> trimesh.Trimesh:
