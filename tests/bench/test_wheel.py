@@ -64,3 +64,26 @@ def test_render_verdicts():
                     "seed": 0, "success_fraction": 0.5, "command": "x", "wall_time_s": 1.0}}
     md = render_wheel(res)
     assert md.count("**reproduced**") == 2
+
+
+@pytest.mark.slow
+def test_wheel_bench_writes_outputs(tmp_path, bench_cache):
+    """The wheel bench through the real env, with a wheel-leg policy from a 1-iteration training."""
+    import json
+
+    from linkforge.bench.wheel import run_wheel
+    from linkforge.rl.runner import train
+    from tests.conftest import ROOT
+
+    shipped = ROOT / "examples" / "policies" / "bennett-wheel"
+    pol = shipped if shipped.exists() else tmp_path / "wheel"
+    if not shipped.exists():
+        train(limb="bennett-wheel", terrain="flat", envs=2, iterations=1, out=pol, cache_dir=bench_cache)
+    out = tmp_path / "w"
+    res = run_wheel(policy=pol, terrains="stairs_up", commands="forward,right", robots=1, duration=0.5,
+                    out=out, cache_dir=bench_cache)
+    assert {p.name for p in out.iterdir()} == {"results.json", "results.csv", "report.md"}
+    assert set(res["cells"]) == {"stairs_up/forward", "stairs_up/right"}
+    doc = json.loads((out / "results.json").read_text())
+    assert 0.0 <= doc["cells"]["stairs_up/right"]["success_rate"] <= 1.0
+    assert "| stairs_up |" in (out / "report.md").read_text()
