@@ -11,9 +11,9 @@ import logging
 import math
 
 import manifold3d as mf
+import numpy as np
 
 from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames
-from linkforge.kinematics.loop import singular_mask
 from linkforge.mesh import solids as S
 
 log = logging.getLogger(__name__)
@@ -52,6 +52,48 @@ def place_links(limb: CoaxialLimb, solids: dict[str, mf.Manifold], theta1: float
     return {k: S.place(solids[k], fr[k]) for k in LINKS}
 
 
+def sweep_1d(hit, confirm, start: float, lo_bound: float, hi_bound: float, unit: str = "deg"):
+    """Free range around `start` of a one-parameter motion: step out each way until `hit(t)`
+    reports a contact (or the bound), bisect to SWEEP_TOL, then step back until `confirm(t)`
+    (the printed solids) is free too. Returns (lo, hi, stops)."""
+    stops, ends = {}, []
+    for direction, bound in ((-1.0, lo_bound), (1.0, hi_bound)):
+        free, t = start, start
+        while True:
+            t = free + direction * SWEEP_STEP
+            if direction * (t - bound) >= 0:
+                t = bound
+                contact = hit(t)
+                if contact is None:
+                    free = bound
+                break
+            contact = hit(t)
+            if contact is not None:
+                break
+            free = t
+        key = "min" if direction < 0 else "max"
+        if contact is None:
+            ends.append(free)
+            stops[key] = {"contact": None, f"at_{unit}": math.degrees(free), "note": "bound"}
+            continue
+        a, b = free, t  # free at a, in contact at b
+        while abs(b - a) > SWEEP_TOL:
+            m = 0.5 * (a + b)
+            c = hit(m)
+            if c is None:
+                a = m
+            else:
+                b, contact = m, c
+        free = a
+        for _ in range(50):
+            if confirm(free) is None:
+                break
+            free -= direction * SWEEP_TOL
+        stops[key] = {"contact": f"{contact[0]}-{contact[1]}", f"at_{unit}": math.degrees(b)}
+        ends.append(free)
+    return ends[0], ends[1], stops
+
+
 def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold],
                   coarse: dict[str, mf.Manifold] | None = None) -> tuple[float, float, dict]:
     """(theta1_min, theta1_max) around home where no two links touch, with what stops each end.
@@ -62,46 +104,37 @@ def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold],
     sweep = coarse or solids
     lo_bound = math.floor(home / math.pi) * math.pi + SINGULAR_MARGIN
     hi_bound = lo_bound + math.pi - 2 * SINGULAR_MARGIN
-
-    def hit(t, which=None):
-        return first_contact(place_links(limb, which or sweep, t))
-
-    stops = {}
-    ends = []
-    for direction, bound in ((-1.0, lo_bound), (1.0, hi_bound)):
-        free, t = home, home
-        contact = None
-        while True:
-            t = free + direction * SWEEP_STEP
-            if direction * (t - bound) >= 0 or bool(singular_mask(limb.loop, t)):
-                t = bound
-                contact = hit(t)
-                if contact is None:
-                    free = bound
-                break
-            contact = hit(t)
-            if contact is not None:
-                break
-            free = t
-        if contact is not None:
-            a, b = free, t  # free at a, in contact at b
-            while abs(b - a) > SWEEP_TOL:
-                m = 0.5 * (a + b)
-                c = hit(m)
-                if c is None:
-                    a = m
-                else:
-                    b, contact = m, c
-            free = a
-            for _ in range(50):
-                if hit(free, solids) is None:
-                    break
-                free -= direction * SWEEP_TOL
-            stops["min" if direction < 0 else "max"] = {"contact": f"{contact[0]}-{contact[1]}",
-                                                        "theta1_deg": math.degrees(b)}
-        else:
-            stops["min" if direction < 0 else "max"] = {"contact": None, "theta1_deg": math.degrees(free),
-                                                        "note": "singular-margin bound"}
-        ends.append(free)
+    lo, hi, stops = sweep_1d(lambda t: first_contact(place_links(limb, sweep, t)),
+                             lambda t: first_contact(place_links(limb, solids, t)), home, lo_bound, hi_bound)
+    for v in stops.values():
+        v["theta1_deg"] = v.pop("at_deg")
+        if v["contact"] is None:
+            v["note"] = "singular-margin bound"
     log.debug("contact sweep: %s", stops)
-    return ends[0], ends[1], stops
+    return lo, hi, stops
+
+
+def motor_range(limb: CoaxialLimb, links: dict[str, mf.Manifold], fixed: dict[str, tuple[mf.Manifold, np.ndarray]],
+                which: int, bounds: tuple[float, float], coarse: dict[str, mf.Manifold] | None = None):
+    """Free range of the hip motor (which = 0, the whole limb about x) or of motor A with the loop
+    held at home (which = 1, links 1-4 turning together about loop joint 1) against `fixed` parts
+    (solid, pose in the hip-mount frame): the hip bracket turns with the hip, the body does not."""
+
+    def placed(q_i, sol):
+        q = np.zeros(3)
+        q[0] = q_i if which == 0 else 0.0
+        if which == 1:
+            q[1] = q[2] = q_i  # theta1 = home + qB - qA stays at home
+        fr = limb_frames(limb, q)
+        out = {k: S.place(sol[k], fr[k]) for k in LINKS}
+        pairs = []
+        for name, (solid, T) in fixed.items():
+            out[name] = S.place(solid, fr["hip"] @ T if name == "hip" else T)
+            pairs += [(k, name) for k in LINKS]
+        return out, pairs
+
+    def hit(q_i, sol=None):
+        out, pairs = placed(q_i, sol or coarse or links)
+        return first_contact(out, pairs)
+
+    return sweep_1d(hit, lambda q_i: hit(q_i, links), 0.0, bounds[0], bounds[1])

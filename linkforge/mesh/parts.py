@@ -18,11 +18,19 @@ from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames, link_axes
 from linkforge.mesh import massprops as MP
 from linkforge.mesh import primitives as P
 from linkforge.mesh import solids as S
-from linkforge.mesh.body import HIP_MODULE_HALF, build_body, hip_module_centres, hip_points, tray_boxes
+from linkforge.mesh.body import (
+    HIP_CLEARANCE,
+    HIP_MODULE_HALF,
+    build_body,
+    half_width,
+    hip_module_centres,
+    hip_points,
+    tray_boxes,
+)
 from linkforge.mesh.bom import LIMBS, bill_of_hardware, material_row
 from linkforge.mesh.checks import check_design, check_part, check_wall_probe, check_walls
 from linkforge.mesh.clean import stl_safe
-from linkforge.mesh.contact import CONTACT_VOLUME, contact_range, first_contact, intersection_volume
+from linkforge.mesh.contact import CONTACT_VOLUME, contact_range, first_contact, intersection_volume, motor_range
 from linkforge.mesh.errors import InterferenceError
 from linkforge.mesh.hip import build_hip
 from linkforge.mesh.hulls import HullCache, HullSettings
@@ -116,10 +124,22 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
     t_lo, t_hi, stops = contact_range(limb, {k: solids[k] for k in LINKS}, {k: coarse[k].solid for k in LINKS})
     lim = limb.default_limits()
     th_home = limb.home[0]
+    # the hip motor against the body frame, motor A (the loop turning about joint 1) against the
+    # hip bracket and the body frame, each within its kinematic default range
+    L, H = design.body.length, design.body.height
+    T_body = np.eye(4)
+    T_body[:3, 3] = -hip_points(design)["FL"]  # base frame seen from the FL hip mount
+    frame_box = S.box((L / 2 - HIP_CLEARANCE, half_width(design), H / 2))  # the tray's envelope
+    cl = {k: coarse[k].solid for k in LINKS}
+    fine = {k: solids[k] for k in LINKS}
+    h_lo, h_hi, h_stops = motor_range(limb, fine, {"body": (frame_box, T_body)}, 0, (lim[0, 0], lim[0, 1]), cl)
+    a_lo, a_hi, a_stops = motor_range(limb, fine, {"hip": (hip_solid, np.eye(4)), "body": (frame_box, T_body)}, 1,
+                                      (lim[1, 0], lim[1, 1]), cl)
+    stops = {"theta1": stops, "hip": h_stops, "motor_a": a_stops}
     joint_limits = {
-        "hip": (float(lim[0, 0]), float(lim[0, 1])),
-        "motor_a": (float(lim[1, 0]), float(lim[1, 1])),
-        "motor_b": (float(t_lo - th_home + lim[1, 0]), float(t_hi - th_home + lim[1, 1])),
+        "hip": (float(h_lo), float(h_hi)),
+        "motor_a": (float(a_lo), float(a_hi)),
+        "motor_b": (float(t_lo - th_home + a_lo), float(t_hi - th_home + a_hi)),
         "theta1": (float(t_lo), float(t_hi)),
     }
 
@@ -294,8 +314,6 @@ def _collisions(design, st, mode, links, meshes, body_meshes, mod_c, mod_half, c
         out[k] = shapes
     out["hip"] = [P.oriented_box(meshes["hip"]), P.box(mod_c, mod_half)]
     L, H = design.body.length, design.body.height
-    from linkforge.mesh.body import HIP_CLEARANCE, half_width
-
     out["base"] = [P.box(np.zeros(3), (L / 2 - HIP_CLEARANCE, half_width(design), H / 2))]
     if design.limb.wheel:
         r_w = design.limb.wheel_radius

@@ -25,7 +25,7 @@ def test_the_loop_is_free_inside_its_range_and_in_contact_just_outside(preset_pa
     for t in np.linspace(lo, hi, 7):
         assert first_contact(place_links(limb, solids, t)) is None, math.degrees(t)
     for end, sign in (("min", -1.0), ("max", 1.0)):
-        stop = preset_parts.contact[end]
+        stop = preset_parts.contact["theta1"][end]
         if stop["contact"] is None:  # stopped by the singular margin, not by a contact
             continue
         t = (lo if sign < 0 else hi) + sign * math.radians(1.0)
@@ -51,3 +51,19 @@ def test_intersection_volume_sees_overlap_and_clearance():
     a = mf.Manifold.cube((1.0, 1.0, 1.0))
     assert intersection_volume(a, a.translate((0.5, 0.0, 0.0))) == pytest.approx(0.5)
     assert intersection_volume(a, a.translate((1.001, 0.0, 0.0))) == 0.0
+
+
+def test_motor_sweep_stops_at_an_obstacle_in_the_path(preset_parts):
+    """A box where the toe will be at motor A = +30 deg stops motor A before 30 deg, and only there."""
+    from linkforge.mesh import solids as S
+    from linkforge.mesh.contact import motor_range
+
+    limb, solids = _links(preset_parts)
+    q = np.array([0.0, math.radians(30.0), math.radians(30.0)])
+    foot = limb_frames(limb, q)["foot"]
+    box = S.box((0.01, 0.01, 0.01))
+    lo, hi, stops = motor_range(limb, solids, {"body": (box, foot)}, 1, (-math.pi / 2, math.pi / 2))
+    assert lo == pytest.approx(-math.pi / 2)
+    assert 0.0 < hi < math.radians(30.0)
+    assert stops["max"]["contact"] == "link2-body"
+    assert intersection_volume(place_links(limb, solids, limb.home[0])["link2"], S.place(box, foot)) == 0.0
