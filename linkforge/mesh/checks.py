@@ -86,6 +86,9 @@ def feature_walls(design: RobotDesign, st: PartSettings) -> dict[str, float]:
     }
     if not design.limb.wheel:
         walls["toe around the cap seat"] = st.toe_radius - st.cap_seat_radius
+    from linkforge.mesh.links import pulley_land
+
+    walls[f"GT2 pulley tooth land ({st.pulley_teeth} teeth)"] = pulley_land(st.pulley_teeth)
     return walls
 
 

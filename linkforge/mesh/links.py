@@ -43,6 +43,17 @@ class LinkSolid:
     extras: dict = field(default_factory=dict)
 
 
+GROOVE_RADIUS = 0.0006  # m, round groove of the GT2 pulley
+GROOVE_LIFT = 0.0002  # m, groove centres outside the rim
+
+
+def pulley_land(teeth: int) -> float:
+    """Width of the land between two grooves at the pulley's rim (its thinnest wall)."""
+    r_out = teeth * GT2_PITCH / (2 * math.pi) - 0.000254
+    groove = 2 * math.sqrt(GROOVE_RADIUS**2 - GROOVE_LIFT**2)
+    return 2 * math.pi * r_out / teeth - groove
+
+
 def pulley_profile(teeth: int, segments: int) -> tuple[mf.CrossSection, float]:
     """GT2 pulley outline: a circle at the belt's outer diameter with a round groove per tooth."""
     r_pitch = teeth * GT2_PITCH / (2 * math.pi)
@@ -50,8 +61,8 @@ def pulley_profile(teeth: int, segments: int) -> tuple[mf.CrossSection, float]:
     disc = mf.CrossSection.circle(r_out, max(segments, 4 * teeth))
     # groove centres just outside the rim, so that the lands between grooves meet the rim at
     # obtuse corners (no knife edges thinner than the material's minimum wall)
-    groove = mf.CrossSection.circle(0.0006, 12)
-    rc = r_out + 0.0002
+    groove = mf.CrossSection.circle(GROOVE_RADIUS, 12)
+    rc = r_out + GROOVE_LIFT
     cuts = [groove.translate((rc * math.cos(2 * math.pi * i / teeth), rc * math.sin(2 * math.pi * i / teeth)))
             for i in range(teeth)]
     return disc - mf.CrossSection.batch_boolean(cuts, mf.OpType.Add), r_out

@@ -24,6 +24,8 @@ from linkforge.mesh import InterferenceError, PartSettings, UnprintableError, bu
      "parts link2 and link3 intersect at the home pose"),
     (lambda: design(type="spherical"), PartSettings(sphere_radius=0.02), UnprintableError,
      "the two joint bosses of the link would overlap"),
+    (lambda: replace(design(type="bennett"), material="PLA", link_thickness=0.007), None, UnprintableError,
+     "GT2 pulley tooth land (40 teeth) = 0.829 mm is thinner than the 1.2 mm minimum wall of PLA"),
 ])
 def test_refusals_are_one_line_linkforge_errors(make, settings, err, words):
     with pytest.raises(err) as info:
