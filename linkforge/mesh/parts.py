@@ -143,8 +143,10 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
         "theta1": (float(t_lo), float(t_hi)),
     }
 
+    notes_stack = _joint_stack(links, home)
     rho = MATERIALS[design.material].density
     bodies, notes = _mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half)
+    notes["joint_stack"] = notes_stack
     visuals = _visuals(design, st, meshes, body_meshes, mod_c, mod_half)
     cache = HullCache(cache_dir, hull_settings) if collision == "hulls" else None
     collisions = _collisions(design, st, collision, links, meshes, body_meshes, mod_c, mod_half, cache)
@@ -176,6 +178,18 @@ def _crossing_layers(design, axes, coarse_st, home) -> tuple[dict[str, int], dic
     if extra:
         log.info("opposite links cross at home: moving %s one layer out", ", ".join(extra))
     return extra, links
+
+
+def _joint_stack(links: dict[str, LinkSolid], home: dict) -> dict[str, list[str]]:
+    """For each loop joint, its links in order along the joint's DH axis (assembly order)."""
+    joint_frame = {"j1": "joint:motor_a", "j2": "joint:j2", "j3": "joint:j3", "j4": "joint:j4"}
+    out: dict[str, list] = {}
+    for k, ls in links.items():
+        for e in ls.ends:
+            Tj = np.linalg.inv(home[joint_frame[e.joint]]) @ home[k]
+            z = [float((Tj[:3, :3] @ (e.centre + s * e.axis) + Tj[:3, 3])[2]) for s in e.span]
+            out.setdefault(e.joint, []).append((min(z), k))
+    return {j: [k for _, k in sorted(v)] for j, v in sorted(out.items())}
 
 
 def _inner_stack_y(links: dict[str, LinkSolid], home: dict) -> float:

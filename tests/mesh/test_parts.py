@@ -123,3 +123,10 @@ def test_crossed_planar_loop_moves_a_crossing_link_to_a_third_layer():
         assert part.mesh.is_watertight
     lo, hi = p.joint_limits["theta1"]
     assert hi - lo > np.radians(90)
+
+
+def test_joint_stack_lists_the_two_links_of_each_joint(preset_parts):
+    stack = preset_parts.notes["joint_stack"]
+    expect = {"j1": {"link1", "link4"}, "j2": {"link1", "link2"}, "j3": {"link2", "link3"}, "j4": {"link3", "link4"}}
+    assert {j: set(v) for j, v in stack.items()} == expect
+    assert all(len(v) == 2 for v in stack.values())
