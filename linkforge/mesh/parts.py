@@ -127,14 +127,17 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
     # the hip motor against the body frame, motor A (the loop turning about joint 1) against the
     # hip bracket and the body frame, each within its kinematic default range
     L, H = design.body.length, design.body.height
-    T_body = np.eye(4)
-    T_body[:3, 3] = -hip_points(design)["FL"]  # base frame seen from the FL hip mount
     frame_box = S.box((L / 2 - HIP_CLEARANCE, half_width(design), H / 2))  # the tray's envelope
     cl = {k: coarse[k].solid for k in LINKS}
     fine = {k: solids[k] for k in LINKS}
-    h_lo, h_hi, h_stops = motor_range(limb, fine, {"body": (frame_box, T_body)}, 0, (lim[0, 0], lim[0, 1]), cl)
-    a_lo, a_hi, a_stops = motor_range(limb, fine, {"hip": (hip_solid, np.eye(4)), "body": (frame_box, T_body)}, 1,
-                                      (lim[1, 0], lim[1, 1]), cl)
+    ranges = {"hip": [], "motor_a": []}
+    for mount in ("FL", "RL"):  # right limbs are mirror images; front and rear see the body differently
+        T_body = np.eye(4)
+        T_body[:3, 3] = -hip_points(design)[mount]  # base frame seen from the hip mount
+        ranges["hip"].append(motor_range(limb, fine, {"body": (frame_box, T_body)}, 0, (lim[0, 0], lim[0, 1]), cl))
+        ranges["motor_a"].append(motor_range(limb, fine, {"hip": (hip_solid, np.eye(4)), "body": (frame_box, T_body)},
+                                             1, (lim[1, 0], lim[1, 1]), cl))
+    (h_lo, h_hi, h_stops), (a_lo, a_hi, a_stops) = (_narrowest(ranges["hip"]), _narrowest(ranges["motor_a"]))
     stops = {"theta1": stops, "hip": h_stops, "motor_a": a_stops}
     joint_limits = {
         "hip": (float(h_lo), float(h_hi)),
@@ -178,6 +181,13 @@ def _crossing_layers(design, axes, coarse_st, home) -> tuple[dict[str, int], dic
     if extra:
         log.info("opposite links cross at home: moving %s one layer out", ", ".join(extra))
     return extra, links
+
+
+def _narrowest(results):
+    """Intersection of (lo, hi, stops) ranges; each end's stop from the range that set it."""
+    lo = max(results, key=lambda r: r[0])
+    hi = min(results, key=lambda r: r[1])
+    return lo[0], hi[1], {"min": lo[2]["min"], "max": hi[2]["max"]}
 
 
 def _joint_stack(links: dict[str, LinkSolid], home: dict) -> dict[str, list[str]]:
