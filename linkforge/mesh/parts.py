@@ -11,33 +11,28 @@ import manifold3d as mf
 import numpy as np
 import trimesh
 
-from linkforge.design.hardware import MATERIALS, MODULE_MASSES, MOTORS
+from linkforge.design.hardware import MATERIALS, MODULE_MASSES
 from linkforge.design.params import RobotDesign
 from linkforge.errors import DesignError
 from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames, link_axes
-from linkforge.mesh import massprops as MP
-from linkforge.mesh import primitives as P
 from linkforge.mesh import solids as S
 from linkforge.mesh.body import (
-    HIP_CLEARANCE,
-    HIP_MODULE_HALF,
     build_body,
-    half_width,
-    hip_module_centres,
     hip_points,
-    tray_boxes,
 )
 from linkforge.mesh.bom import LIMBS, bill_of_hardware, material_row
 from linkforge.mesh.checks import check_design, check_part, check_wall_probe, check_walls
 from linkforge.mesh.clean import stl_safe
-from linkforge.mesh.contact import CONTACT_VOLUME, contact_range, first_contact, intersection_volume, motor_range
+from linkforge.mesh.contact import CONTACT_VOLUME, first_contact, intersection_volume
 from linkforge.mesh.errors import InterferenceError
 from linkforge.mesh.hip import build_hip
 from linkforge.mesh.hulls import HullCache, HullSettings
+from linkforge.mesh.limits import sweep_joint_limits
 from linkforge.mesh.links import LinkSolid, build_links
 from linkforge.mesh.settings import PartSettings
+from linkforge.mesh.sim_bodies import body_collisions, body_visuals, mass_props
 from linkforge.mesh.types import CollisionShape, MassProps, Part
-from linkforge.mesh.wheel import TYRE, build_hub, wheel_pose
+from linkforge.mesh.wheel import build_hub, wheel_pose
 
 log = logging.getLogger(__name__)
 
@@ -121,38 +116,16 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
     _check_home(design, limb, solids, home, front, rear, frames)
     if extra:
         coarse = build_links(design, axes, coarse_st, home, extra)
-    t_lo, t_hi, stops = contact_range(limb, {k: solids[k] for k in LINKS}, {k: coarse[k].solid for k in LINKS})
-    lim = limb.default_limits()
-    th_home = limb.home[0]
-    # the hip motor against the body frame, motor A (the loop turning about joint 1) against the
-    # hip bracket and the body frame, each within its kinematic default range
-    L, H = design.body.length, design.body.height
-    frame_box = S.box((L / 2 - HIP_CLEARANCE, half_width(design), H / 2))  # the tray's envelope
-    cl = {k: coarse[k].solid for k in LINKS}
-    fine = {k: solids[k] for k in LINKS}
-    ranges = {"hip": [], "motor_a": []}
-    for mount in ("FL", "RL"):  # right limbs are mirror images; front and rear see the body differently
-        T_body = np.eye(4)
-        T_body[:3, 3] = -hip_points(design)[mount]  # base frame seen from the hip mount
-        ranges["hip"].append(motor_range(limb, fine, {"body": (frame_box, T_body)}, 0, (lim[0, 0], lim[0, 1]), cl))
-        ranges["motor_a"].append(motor_range(limb, fine, {"hip": (hip_solid, np.eye(4)), "body": (frame_box, T_body)},
-                                             1, (lim[1, 0], lim[1, 1]), cl))
-    (h_lo, h_hi, h_stops), (a_lo, a_hi, a_stops) = (_narrowest(ranges["hip"]), _narrowest(ranges["motor_a"]))
-    stops = {"theta1": stops, "hip": h_stops, "motor_a": a_stops}
-    joint_limits = {
-        "hip": (float(h_lo), float(h_hi)),
-        "motor_a": (float(a_lo), float(a_hi)),
-        "motor_b": (float(t_lo - th_home + a_lo), float(t_hi - th_home + a_hi)),
-        "theta1": (float(t_lo), float(t_hi)),
-    }
+    joint_limits, stops = sweep_joint_limits(design, limb, {k: solids[k] for k in LINKS},
+                                             {k: coarse[k].solid for k in LINKS}, hip_solid)
 
     notes_stack = _joint_stack(links, home)
     rho = MATERIALS[design.material].density
-    bodies, notes = _mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half)
+    bodies, notes = mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half)
     notes["joint_stack"] = notes_stack
-    visuals = _visuals(design, st, meshes, body_meshes, mod_c, mod_half)
+    visuals = body_visuals(design, st, meshes, body_meshes, mod_c, mod_half)
     cache = HullCache(cache_dir, hull_settings) if collision == "hulls" else None
-    collisions = _collisions(design, st, collision, links, meshes, body_meshes, mod_c, mod_half, cache)
+    collisions = body_collisions(design, st, collision, links, meshes, body_meshes, mod_c, mod_half, cache)
 
     parts: dict[str, Part] = {}
     for limb_name in LIMBS:
@@ -181,13 +154,6 @@ def _crossing_layers(design, axes, coarse_st, home) -> tuple[dict[str, int], dic
     if extra:
         log.info("opposite links cross at home: moving %s one layer out", ", ".join(extra))
     return extra, links
-
-
-def _narrowest(results):
-    """Intersection of (lo, hi, stops) ranges; each end's stop from the range that set it."""
-    lo = max(results, key=lambda r: r[0])
-    hi = min(results, key=lambda r: r[1])
-    return lo[0], hi[1], {"min": lo[2]["min"], "max": hi[2]["max"]}
 
 
 def _joint_stack(links: dict[str, LinkSolid], home: dict) -> dict[str, list[str]]:
@@ -240,107 +206,3 @@ def _check_home(design, limb, solids, home, front, rear, frames) -> None:
                     raise InterferenceError(
                         f"part {limb_name}_{k} intersects {nm} at the home pose ({v * 1e9:.3g} mm^3): "
                         f"increase hip_offset or the body length")
-
-
-def _hardware_of_link(design, st, link: LinkSolid) -> list[MassProps]:
-    b, bolt = st.bearing_spec, st.bolt_spec
-    out = []
-    for i, e in enumerate(link.ends):
-        lo, hi = e.span
-        # the seat is at the end of the span the boss was built towards (see links._boss)
-        seat_c = e.centre + (hi - b.width / 2) * e.axis if abs(hi) >= abs(lo) else e.centre + (lo + b.width / 2) * e.axis
-        out.append(MP.cylinder(b.mass, b.outer / 2, b.width, seat_c, e.axis, inner=b.bore / 2))
-        if i == 1:  # each link carries the shoulder bolt of its second joint
-            out.append(MP.cylinder(bolt.mass, bolt.shoulder_diameter / 2, 0.025, e.centre + 0.5 * (lo + hi) * e.axis,
-                                   e.axis))
-    return out
-
-
-def _mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half):
-    bodies = {}
-    for k in LINKS:
-        bodies[k] = MP.combine([MP.from_mesh(meshes[k], rho), *_hardware_of_link(design, st, links[k])])
-    T = np.eye(4)
-    T[:3, 3] = mod_c
-    bodies["hip"] = MP.combine([MP.from_mesh(meshes["hip"], rho), MP.box(MODULE_MASSES["coaxial_module"], mod_half, T)])
-    # base: the repository body mass (frame with electronics) split into the printed trays and an
-    # electronics block filling the rest, plus the four hip servo modules fixed in the frame
-    printed = [MP.from_mesh(m, rho) for m in body_meshes.values()]
-    m_printed = sum(p.mass for p in printed)
-    m_body = design.body.mass
-    items = list(printed)
-    notes = {"base_mass": f"repository body mass {m_body:g} kg (frame with electronics): printed trays "
-                          f"{m_printed:.3f} kg from the mesh, electronics block {max(m_body - m_printed, 0):.3f} kg; "
-                          f"plus 4 hip modules x {MODULE_MASSES['hip_module']:g} kg"}
-    if m_body > m_printed:
-        L, W, H = design.body.length, design.body.width, design.body.height
-        items.append(MP.box(m_body - m_printed, (0.3 * L, 0.3 * W, 0.25 * H)))
-    else:
-        log.warning("printed body frame %.3f kg exceeds the body mass %.3f kg; using the printed mass", m_printed, m_body)
-    for c in hip_module_centres(design).values():
-        Tm = np.eye(4)
-        Tm[:3, 3] = c
-        items.append(MP.box(MODULE_MASSES["hip_module"], HIP_MODULE_HALF, Tm))
-    bodies["base"] = MP.combine(items)
-    if design.limb.wheel:
-        r = design.limb.wheel_radius
-        wm = MOTORS[design.limb.wheel_motor]
-        zm = -(st.wheel_width / 2 + 0.002 + min(wm.size) / 2)
-        Tw = np.eye(4)
-        Tw[:3, 3] = [0.0, 0.0, zm]
-        bodies["wheel"] = MP.combine([
-            MP.cylinder(MODULE_MASSES["wheel"], r, st.wheel_width, np.zeros(3), np.array([0.0, 0.0, 1.0])),
-            MP.box(wm.mass, np.array([wm.size[1], wm.size[2], wm.size[0]]) / 2, Tw),
-        ])
-        notes["wheel_mass"] = (f"wheel {MODULE_MASSES['wheel']:g} kg (repository, hub and tyre) plus the "
-                               f"{wm.name} wheel servo {wm.mass:g} kg on the wheel body")
-    return bodies, notes
-
-
-def _module_box_mesh(c, half) -> trimesh.Trimesh:
-    T = np.eye(4)
-    T[:3, 3] = c
-    return trimesh.creation.box(extents=2 * np.asarray(half), transform=T)
-
-
-def _visuals(design, st, meshes, body_meshes, mod_c, mod_half):
-    vis = {k: [meshes[k]] for k in LINKS}
-    vis["hip"] = [meshes["hip"], _module_box_mesh(mod_c, mod_half)]
-    vis["base"] = list(body_meshes.values()) + [_module_box_mesh(c, HIP_MODULE_HALF)
-                                                for c in hip_module_centres(design).values()]
-    if design.limb.wheel:
-        r = design.limb.wheel_radius
-        tyre = trimesh.creation.annulus(r_min=r - TYRE, r_max=r, height=st.wheel_width, sections=64)
-        vis["wheel"] = [meshes["wheel"], tyre]
-    return vis
-
-
-def _collisions(design, st, mode, links, meshes, body_meshes, mod_c, mod_half, cache):
-    names = [*LINKS, "hip"] + (["wheel"] if design.limb.wheel else [])
-    out: dict[str, list[CollisionShape]] = {}
-    if mode == "mesh":
-        for k in names:
-            out[k] = [CollisionShape("mesh", np.eye(4), (), meshes[k])]
-        out["base"] = [CollisionShape("mesh", np.eye(4), (), m) for m in body_meshes.values()]
-        return out
-    if mode == "hulls":
-        for k in names:
-            out[k] = [CollisionShape("mesh", np.eye(4), (), h) for h in cache.hulls(meshes[k])]
-        # the trays are boxes: their exact convex decomposition is five boxes each (coacd takes
-        # tens of seconds on a hollow tray and returns a coarser answer)
-        out["base"] = [P.box(c, h) for c, h in tray_boxes(design)]
-        return out
-    r = 0.5 * max(design.link_width, design.link_thickness)
-    for k in LINKS:
-        shapes = [P.capsule(a, b, r) for a, b in links[k].segments]
-        if k == "link2" and links[k].foot is not None and not design.limb.wheel:
-            shapes.append(P.sphere(links[k].foot, st.toe_radius))
-        out[k] = shapes
-    out["hip"] = [P.oriented_box(meshes["hip"]), P.box(mod_c, mod_half)]
-    L, H = design.body.length, design.body.height
-    out["base"] = [P.box(np.zeros(3), (L / 2 - HIP_CLEARANCE, half_width(design), H / 2))]
-    if design.limb.wheel:
-        r_w = design.limb.wheel_radius
-        cyl = trimesh.creation.cylinder(radius=r_w, height=st.wheel_width, sections=32)
-        out["wheel"] = [CollisionShape("mesh", np.eye(4), (), cyl)]
-    return out
