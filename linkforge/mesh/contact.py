@@ -13,7 +13,7 @@ import math
 import manifold3d as mf
 import numpy as np
 
-from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames
+from linkforge.kinematics.limb import CoaxialLimb, limb_frames
 from linkforge.mesh import solids as S
 
 log = logging.getLogger(__name__)
@@ -46,10 +46,20 @@ def first_contact(placed: dict[str, mf.Manifold], pairs=None) -> tuple[str, str,
     return None
 
 
-def place_links(limb: CoaxialLimb, solids: dict[str, mf.Manifold], theta1: float) -> dict[str, mf.Manifold]:
-    """The loop links placed in the hip frame at loop input angle theta1 (motor A at home)."""
+def _pose(fr: dict, name: str, mounts: dict | None) -> np.ndarray:
+    """A moving part's pose: its own body frame, or (for the wheel) its parent's times its mount."""
+    if name in fr:
+        return fr[name]
+    parent, T = (mounts or {})[name]
+    return fr[parent] @ T
+
+
+def place_links(limb: CoaxialLimb, solids: dict[str, mf.Manifold], theta1: float,
+                mounts: dict | None = None) -> dict[str, mf.Manifold]:
+    """The loop links (and parts mounted on them: mounts[name] = (parent, pose in the parent))
+    placed in the hip-mount frame at loop input angle theta1 (motor A at home)."""
     fr = limb_frames(limb, (0.0, 0.0, theta1 - limb.home[0]))
-    return {k: S.place(solids[k], fr[k]) for k in LINKS}
+    return {k: S.place(v, _pose(fr, k, mounts)) for k, v in solids.items()}
 
 
 def sweep_1d(hit, confirm, start: float, lo_bound: float, hi_bound: float, unit: str = "deg"):
@@ -95,7 +105,7 @@ def sweep_1d(hit, confirm, start: float, lo_bound: float, hi_bound: float, unit:
 
 
 def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold],
-                  coarse: dict[str, mf.Manifold] | None = None) -> tuple[float, float, dict]:
+                  coarse: dict[str, mf.Manifold] | None = None, mounts: dict | None = None) -> tuple[float, float, dict]:
     """(theta1_min, theta1_max) around home where no two links touch, with what stops each end.
 
     `coarse` (the same links with fewer facets) drives the sweep and the bisection; each end is
@@ -104,8 +114,11 @@ def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold],
     sweep = coarse or solids
     lo_bound = math.floor(home / math.pi) * math.pi + SINGULAR_MARGIN
     hi_bound = lo_bound + math.pi - 2 * SINGULAR_MARGIN
-    lo, hi, stops = sweep_1d(lambda t: first_contact(place_links(limb, sweep, t)),
-                             lambda t: first_contact(place_links(limb, solids, t)), home, lo_bound, hi_bound)
+    pairs = [(p, q) for i, p in enumerate(solids) for q in list(solids)[i + 1:]
+             if not (mounts and (mounts.get(p, (None,))[0] == q or mounts.get(q, (None,))[0] == p))]
+    lo, hi, stops = sweep_1d(lambda t: first_contact(place_links(limb, sweep, t, mounts), pairs),
+                             lambda t: first_contact(place_links(limb, solids, t, mounts), pairs), home,
+                             lo_bound, hi_bound)
     for v in stops.values():
         v["theta1_deg"] = v.pop("at_deg")
         if v["contact"] is None:
@@ -115,7 +128,8 @@ def contact_range(limb: CoaxialLimb, solids: dict[str, mf.Manifold],
 
 
 def motor_range(limb: CoaxialLimb, links: dict[str, mf.Manifold], fixed: dict[str, tuple[mf.Manifold, np.ndarray]],
-                which: int, bounds: tuple[float, float], coarse: dict[str, mf.Manifold] | None = None):
+                which: int, bounds: tuple[float, float], coarse: dict[str, mf.Manifold] | None = None,
+                mounts: dict | None = None):
     """Free range of the hip motor (which = 0, the whole limb about x) or of motor A with the loop
     held at home (which = 1, links 1-4 turning together about loop joint 1) against `fixed` parts
     (solid, pose in the hip-mount frame): the hip bracket turns with the hip, the body does not."""
@@ -126,11 +140,12 @@ def motor_range(limb: CoaxialLimb, links: dict[str, mf.Manifold], fixed: dict[st
         if which == 1:
             q[1] = q[2] = q_i  # theta1 = home + qB - qA stays at home
         fr = limb_frames(limb, q)
-        out = {k: S.place(sol[k], fr[k]) for k in LINKS}
+        out = {k: S.place(v, _pose(fr, k, mounts)) for k, v in sol.items()}
+        moving = list(out)
         pairs = []
         for name, (solid, T) in fixed.items():
             out[name] = S.place(solid, fr["hip"] @ T if name == "hip" else T)
-            pairs += [(k, name) for k in LINKS]
+            pairs += [(k, name) for k in moving]
         return out, pairs
 
     def hit(q_i, sol=None):

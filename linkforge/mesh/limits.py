@@ -14,10 +14,11 @@ from linkforge.mesh.contact import contact_range, motor_range
 
 
 def sweep_joint_limits(design: RobotDesign, limb: CoaxialLimb, fine: dict[str, mf.Manifold],
-                       coarse: dict[str, mf.Manifold], hip_solid: mf.Manifold):
+                       coarse: dict[str, mf.Manifold], hip_solid: mf.Manifold, mounts: dict | None = None):
     """(joint_limits, stops): "hip", "motor_a", "motor_b" relative to home and "theta1" absolute,
-    radians; stops says what ends each range (a contact pair, or the bound)."""
-    t_lo, t_hi, t_stops = contact_range(limb, fine, coarse)
+    radians; stops says what ends each range (a contact pair, or the bound). `fine` and `coarse`
+    may hold the wheel too, placed by mounts["wheel"] = ("link2", pose)."""
+    t_lo, t_hi, t_stops = contact_range(limb, fine, coarse, mounts)
     lim = limb.default_limits()
     th_home = limb.home[0]
     L, H = design.body.length, design.body.height
@@ -26,9 +27,10 @@ def sweep_joint_limits(design: RobotDesign, limb: CoaxialLimb, fine: dict[str, m
     for mount in ("FL", "RL"):  # right limbs are mirror images; front and rear see the body differently
         T_body = np.eye(4)
         T_body[:3, 3] = -hip_points(design)[mount]  # base frame seen from the hip mount
-        ranges["hip"].append(motor_range(limb, fine, {"body": (frame_box, T_body)}, 0, (lim[0, 0], lim[0, 1]), coarse))
+        ranges["hip"].append(motor_range(limb, fine, {"body": (frame_box, T_body)}, 0, (lim[0, 0], lim[0, 1]),
+                                         coarse, mounts))
         ranges["motor_a"].append(motor_range(limb, fine, {"hip": (hip_solid, np.eye(4)), "body": (frame_box, T_body)},
-                                             1, (lim[1, 0], lim[1, 1]), coarse))
+                                             1, (lim[1, 0], lim[1, 1]), coarse, mounts))
     h_lo, h_hi, h_stops = _narrowest(ranges["hip"])
     a_lo, a_hi, a_stops = _narrowest(ranges["motor_a"])
     limits = {

@@ -32,7 +32,7 @@ from linkforge.mesh.links import LinkSolid, build_links
 from linkforge.mesh.settings import PartSettings
 from linkforge.mesh.sim_bodies import body_collisions, body_visuals, mass_props
 from linkforge.mesh.types import CollisionShape, MassProps, Part
-from linkforge.mesh.wheel import build_hub, wheel_pose
+from linkforge.mesh.wheel import build_hub, tyre_envelope, wheel_pose
 
 log = logging.getLogger(__name__)
 
@@ -116,8 +116,13 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
     _check_home(design, limb, solids, home, front, rear, frames)
     if extra:
         coarse = build_links(design, axes, coarse_st, home, extra)
-    joint_limits, stops = sweep_joint_limits(design, limb, {k: solids[k] for k in LINKS},
-                                             {k: coarse[k].solid for k in LINKS}, hip_solid)
+    fine_sw = {k: solids[k] for k in LINKS}
+    coarse_sw = {k: coarse[k].solid for k in LINKS}
+    mounts = None
+    if design.limb.wheel:  # the wheel and its tyre move with link 2
+        fine_sw["wheel"] = coarse_sw["wheel"] = tyre_envelope(design, st)
+        mounts = {"wheel": ("link2", frames["wheel"])}
+    joint_limits, stops = sweep_joint_limits(design, limb, fine_sw, coarse_sw, hip_solid, mounts)
 
     notes_stack = _joint_stack(links, home)
     rho = MATERIALS[design.material].density

@@ -46,3 +46,9 @@ def build_hub(design: RobotDesign, st: PartSettings):
             a = 2 * math.pi * k / 6
             cuts.append(S.cylinder(o + rl * np.array([math.cos(a), math.sin(a), 0.0]), z, hole, -w, w, 24))
     return S.difference(hub, cuts), r
+
+
+def tyre_envelope(design: RobotDesign, st: PartSettings):
+    """The wheel with its (unprinted) tyre as a solid cylinder, for contact sweeps."""
+    return S.cylinder(np.zeros(3), np.array([0.0, 0.0, 1.0]), design.limb.wheel_radius, -st.wheel_width / 2,
+                      st.wheel_width / 2, 48)
