@@ -186,12 +186,6 @@ def _stub(st: PartSettings, joint: str) -> float:
     return r + 0.001
 
 
-def _rotate_about(v, axis, angle: float) -> np.ndarray:
-    """Rodrigues rotation of v about unit axis by angle."""
-    c, s = math.cos(angle), math.sin(angle)
-    return v * c + np.cross(axis, v) * s + axis * np.dot(axis, v) * (1 - c)
-
-
 def sphere_radius(design: RobotDesign, st: PartSettings, layer: int) -> float:
     """Arc radius of a spherical link's layer. The step adds, to thickness and gap, how far the
     corners of the inner layer's section stick out beyond its outer face on the sphere."""

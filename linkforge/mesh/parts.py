@@ -96,10 +96,8 @@ def build_parts(design: RobotDesign, cache_dir: Path | None = None, collision: s
     front, rear = build_body(design, st)
     solids: dict[str, mf.Manifold] = {k: links[k].solid for k in LINKS}
     solids["hip"] = hip_solid
-    hub = None
     if design.limb.wheel:
-        hub, hub_r = build_hub(design, st)
-        solids["wheel"] = hub
+        solids["wheel"], _ = build_hub(design, st)
 
     meshes = {k: stl_safe(S.to_trimesh(v), k) for k, v in solids.items()}
     body_meshes = {"body_front": stl_safe(S.to_trimesh(front), "body_front"),

@@ -71,21 +71,6 @@ def straight_bar(p0, p1, normal, width: float, thickness: float) -> mf.Manifold:
     return place(mf.Manifold.extrude(sec, L), T)
 
 
-def twisted_bar(p0, direction, normal0, length: float, twist: float, width: float, thickness: float,
-                offset: float) -> mf.Manifold:
-    """The scissor bar: a rectangle swept from p0 along `direction` (the common normal of two joint
-    axes) for `length`, rotating by `twist` (rad, right-handed about direction) so that its
-    thickness direction turns from normal0 (the first joint axis) into the second joint axis.
-    The section is centred `offset` along the thickness direction (the link's layer)."""
-    d = unit(direction)
-    n0 = unit(np.asarray(normal0, float) - np.dot(normal0, d) * d)
-    T = np.eye(4)
-    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = np.cross(n0, d), n0, d, p0
-    sec = rect(-width / 2, width / 2, offset - thickness / 2, offset + thickness / 2)
-    ndiv = int(math.ceil(abs(math.degrees(twist)) / 4.0))
-    return place(mf.Manifold.extrude(sec, length, n_divisions=ndiv, twist_degrees=math.degrees(twist)), T)
-
-
 def smoothstep(x):
     x = np.clip(x, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
@@ -93,8 +78,11 @@ def smoothstep(x):
 
 def scissor_bar(p0, direction, normal0, length: float, twist: float, width: float, thickness: float,
                 offset: float, flat0: float, flat1: float, step: float = 0.002) -> mf.Manifold:
-    """One-piece scissor bar: flat (untwisted) for `flat0` at the start and `flat1` at the end,
-    turning smoothly by `twist` in between (see twisted_bar for the other arguments)."""
+    """The scissor bar: a rectangle swept from p0 along `direction` (the common normal of two joint
+    axes) for `length`, its thickness along normal0 (the first joint axis) at the start, centred
+    `offset` along it (the link's layer). It stays flat for `flat0` at the start and `flat1` at
+    the end and turns smoothly by `twist` (rad, right-handed about direction) in between, so that
+    its thickness ends along the second joint axis. One extrusion, warped: no internal seams."""
     d = unit(direction)
     n0 = unit(np.asarray(normal0, float) - np.dot(normal0, d) * d)
     T = np.eye(4)
