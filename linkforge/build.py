@@ -32,6 +32,7 @@ class BuildContext:
     collision: str = "primitives"
     cache_dir: Path | None = None
     formats: tuple[str, ...] = ()
+    settings: object = None  # linkforge.mesh.settings.PartSettings (hardware, bed); None: defaults
     extras: dict = field(default_factory=dict)
 
     @cached_property
@@ -43,7 +44,7 @@ class BuildContext:
         """Printable parts and their mass properties (linkforge.mesh)."""
         from linkforge.mesh import build_parts
 
-        return build_parts(self.design, cache_dir=self.cache_dir, collision=self.collision)
+        return build_parts(self.design, cache_dir=self.cache_dir, collision=self.collision, settings=self.settings)
 
     @cached_property
     def model(self):
@@ -111,6 +112,7 @@ def build(
     collision: str = "primitives",
     cache_dir: Path | None = None,
     progress=None,
+    settings=None,
 ) -> list[Path]:
     """Write the design, its kinematics report and every requested format into `out` atomically.
 
@@ -123,7 +125,7 @@ def build(
     names = parse_formats(formats)
     reg = load_all()
     say = progress or (lambda msg: log.info(msg))
-    ctx = BuildContext(design, collision=collision, cache_dir=cache_dir, formats=tuple(names))
+    ctx = BuildContext(design, collision=collision, cache_dir=cache_dir, formats=tuple(names), settings=settings)
     # Everything that can refuse the design runs before the output directory exists.
     rep = kinematics_report(ctx)
     needs_parts = any(getattr(reg[n].fn, "needs", "model") in ("parts", "model") for n in names)
@@ -148,7 +150,7 @@ def build(
             "design": design.to_dict(),
             "formats": names,
             "collision": collision,
-            "units": {"models": "m", "print": "mm"},
+            "units": {"urdf, mjcf, usd, open_chain": "m", "meshes, print": "mm"},
             "files": [{"path": str(p.relative_to(tmp)), "sha256": _sha256(p)} for p in files],
         }
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")

@@ -246,8 +246,10 @@ def ik(type_, a, b, alpha, beta, branch, preset, foot, branch_ik, as_json):
               show_default=True, help="Collision geometry in the simulator models.")
 @click.option("--cache-dir", type=click.Path(path_type=Path), default=None,
               help="coacd hull cache (default: ~/.cache/linkforge).")
+@click.option("--bed", default="250x250", show_default=True, metavar="XxY",
+              help="Print bed in millimetres; parts that do not fit one plate go onto more plates.")
 @click.option("--force", is_flag=True, help="Replace an existing output directory.")
-def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collision, cache_dir, force):
+def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collision, cache_dir, bed, force):
     """Build a robot: design, printable parts and a model for every simulator.
 
     \b
@@ -262,10 +264,22 @@ def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collisi
     if out.exists() and not force:  # refuse before any meshing, as the writer would after it
         raise OutputExistsError(f"out = {str(out.absolute())!r} already exists: pass --force to replace it")
     written = run_build(d, out, formats=formats, force=force, collision=collision, cache_dir=cache_dir,
-                        progress=lambda m: click.echo(f"  {m}", err=True))
+                        progress=lambda m: click.echo(f"  {m}"), settings=_part_settings(bed))
     click.echo(f"wrote {len(written)} files to {out}/ ({d.name}):")
     for p in written:
         click.echo(f"  {out / p}")
+
+
+def _part_settings(bed: str):
+    from linkforge.mesh.settings import PartSettings
+
+    try:
+        x, y = (float(v) for v in bed.lower().split("x"))
+    except ValueError:
+        raise LinkforgeError(f"bed = {bed!r} is invalid: give the print bed as XxY millimetres, e.g. 250x250") from None
+    if not (x > 0 and y > 0 and x < 1e4 and y < 1e4):
+        raise LinkforgeError(f"bed = {bed!r} is invalid: both sides must lie in (0, 10000) mm")
+    return PartSettings(bed=(x / 1000.0, y / 1000.0))
 
 
 def main():

@@ -233,3 +233,21 @@ def test_ik_refuses_a_target_that_needs_a_flat_loop():
             break
     assert any("is singular: it needs the flat loop theta1 = 180 deg" in ln and "(0, 180) or (180, 360) deg" in ln
                for ln in lines), lines
+
+
+@pytest.mark.parametrize("bed, needles", [("200xq", ("bed", "200xq", "XxY")), ("0x250", ("bed", "0x250", "(0, 10000)")),
+                                          ("40x40", ("does not fit the bed 40 x 40 mm",))])
+def test_build_refuses_bad_beds_and_writes_nothing(tmp_path, bed, needles):
+    out = tmp_path / "out"
+    res = run("build", "--type", "planar", "--formats", "stl", "--bed", bed, "--out", str(out))
+    assert_one_line_error(res, *needles)
+    assert not out.exists()
+    assert not list(tmp_path.iterdir()), "no temporary directory is left behind"
+
+
+def test_build_bed_sets_the_plates(tmp_path):
+    wide, small = tmp_path / "wide", tmp_path / "small"
+    for out, bed in ((wide, "400x400"), (small, "200x200")):
+        assert run("build", "--type", "planar", "--formats", "stl", "--bed", bed, "--out", str(out)).exit_code == 0
+    n_wide, n_small = (len(list((o / "print").glob("plate*.stl"))) for o in (wide, small))
+    assert n_wide < n_small
