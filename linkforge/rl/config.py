@@ -7,8 +7,9 @@ policies). `load_config(limb, overrides)` merges defaults <- limb TOML <- overri
 from __future__ import annotations
 
 import copy
-import tomllib
 from pathlib import Path
+
+import tomllib
 
 from linkforge.errors import LinkforgeError
 
@@ -32,7 +33,8 @@ DEFAULTS: dict = {
         "seed": 0,
         "backend": "mujoco",
         "device": "cpu",
-        "nthread": 0,  # 0: one per core
+        "nthread": 0,  # physics threads, 0: one per core
+        "torch_threads": 1,  # torch threads with the CPU backend (0: torch's default)
         "send_timeouts": True,
     },
     "sim": {

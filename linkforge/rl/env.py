@@ -107,6 +107,11 @@ class LinkforgeEnv(_VecEnvBase):
 
         from linkforge.rl.backends import make_backend
 
+        if e["backend"] == "mujoco" and int(e.get("torch_threads", 1)) > 0:
+            # The env's torch ops are small; torch's OpenMP workers spinning beside the rollout
+            # threads halved the physics rate here (6.8K vs 13.7K steps/s, 256 robots, 2 cores).
+            torch.set_num_threads(int(e.get("torch_threads", 1)))
+
         self.backend = make_backend(e["backend"], self.models, self.num_envs, e["device"], int(e["nthread"]))
         self.bdev = self.backend.device
         self.fdtype = torch.float32

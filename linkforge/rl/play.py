@@ -69,7 +69,7 @@ def play(run, video=None, terrain=None, seconds: float = 10.0, command=(0.8, 0.0
             try:
                 renderer = mujoco.Renderer(m, height=height, width=width)
             except Exception as exc:
-                raise VideoError(f"offscreen rendering failed ({exc}): install libosmesa6 and set MUJOCO_GL=osmesa")
+                raise VideoError(f"offscreen rendering failed ({exc}): install libosmesa6 and set MUJOCO_GL=osmesa") from exc
             cam = mujoco.MjvCamera()
             cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
             cam.trackbodyid = env.info.base_body

@@ -200,7 +200,7 @@ def tile_type_of(column: int, columns: int, proportions=DEFAULT_PROPORTIONS) -> 
     """The terrain type of a column: legged_gym's choice = column / columns against cumulative proportions."""
     cum = np.cumsum(proportions) / np.sum(proportions)
     choice = column / columns + 0.001
-    for name, edge in zip(TERRAIN_TYPES, cum):
+    for name, edge in zip(TERRAIN_TYPES, cum, strict=True):
         if choice < edge:
             return name
     return TERRAIN_TYPES[-1]

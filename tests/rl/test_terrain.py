@@ -7,8 +7,7 @@ import pytest
 import torch
 
 from linkforge.rl.scene import add_ground
-from linkforge.rl.terrain import (TERRAIN_TYPES, Terrain, TerrainError, generate, make_tile, tile_type_of,
-                                  update_levels)
+from linkforge.rl.terrain import TERRAIN_TYPES, Terrain, TerrainError, generate, make_tile, tile_type_of, update_levels
 
 
 def test_column_types_follow_the_proportions():
@@ -83,7 +82,7 @@ def test_heightfield_matches_height_at():
     geomid = np.zeros(1, dtype=np.int32)
     xs = rng.uniform(-0.95, 1.95, 40)
     ys = rng.uniform(2.05, 3.95, 40)
-    for x, y in zip(xs, ys):
+    for x, y in zip(xs, ys, strict=True):
         dist = mujoco.mj_ray(m, d, np.array([x, y, 5.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, geomid)
         z = 5.0 - dist
         # MuJoCo triangulates each cell; bilinear interpolation agrees to within the bumps

@@ -27,7 +27,7 @@ def test_warp_matches_native_two_worlds(robot_cache):
     g = torch.Generator().manual_seed(0)
     qi, vi = torch.as_tensor(info.act_qpos), torch.as_tensor(info.act_dof)
     target = 0.2 * torch.randn(2, m.nu, generator=g, dtype=torch.float64)
-    for k in range(40):  # 0.2 s: falling onto the ground and pushing with PD torques
+    for _ in range(40):  # 0.2 s: falling onto the ground and pushing with PD torques
         tau = (20.0 * (target - native.qpos[:, qi]) - 0.5 * native.qvel[:, vi]).clamp(-3, 3)
         native.step(tau)
         warp.step(tau.to(torch.float32))

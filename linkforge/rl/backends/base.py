@@ -27,14 +27,14 @@ class Backend(ABC):
     @abstractmethod
     def set_state(self, ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None: ...
 
-    def set_variant(self, ids: torch.Tensor, variant: torch.Tensor) -> None:
+    def set_variant(self, ids: torch.Tensor, variant: torch.Tensor) -> None:  # noqa: B027
         """Give some worlds another model variant (domain randomization); default: ignored."""
 
     @abstractmethod
     def unstable(self) -> torch.Tensor: ...
 
-    def forward(self) -> None:
+    def forward(self) -> None:  # noqa: B027
         """Recompute sensors for the current state without stepping (after a reset)."""
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027
         """Release threads and device memory."""

@@ -71,7 +71,7 @@ class MujocoCPU(Backend):
         ids = np.asarray(ids.cpu() if isinstance(ids, torch.Tensor) else ids)
         var = np.asarray(variant.cpu() if isinstance(variant, torch.Tensor) else variant)
         self._variant[ids] = var
-        for i, v in zip(ids.tolist(), var.tolist()):
+        for i, v in zip(ids.tolist(), var.tolist(), strict=True):
             self._model_list[i] = self.models[v]
 
     def step(self, ctrl: torch.Tensor) -> None:
