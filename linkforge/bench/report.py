@@ -223,6 +223,13 @@ def render(results: dict, plots: list[str] | None = None) -> str:
         f"95% t-intervals; completion time and total energy over the robots that completed, block figures "
         f"over the robots that crossed the block.",
         "",
+    ]
+    stale = [f"{r['limb']} {r['direction']}" for r in results["runs"].values() if r.get("model_matches_policy") is False]
+    if stale:
+        lines += [f"**Warning**: the robot model simulated for {', '.join(stale)} is not the one its policy was trained "
+                  "on (robot.xml changed after training); those figures measure a policy on a robot it has not seen.",
+                  ""]
+    lines += [
         "## The paper's claims",
         "",
         "| claim | paper | this run | verdict |",
@@ -266,7 +273,12 @@ def render(results: dict, plots: list[str] | None = None) -> str:
               f"- linkforge {meta.get('linkforge_version', '?')}, wall time {meta.get('wall_time_s', float('nan')):.0f} s"
               f" on {meta.get('machine', '?')}", ""]
     for run in results["runs"].values():
+        match = run.get("model_matches_policy")
+        note = {True: "the robot model is the one the policy was trained on",
+                False: "**the robot model differs from the one the policy was trained on** (the model changed "
+                       "after training; the policy meets a robot it has not seen)",
+                None: "the policy does not record its training model"}[match]
         lines.append(f"- {run['limb']} {run['direction']}: policy `{run['policy']}`, mass {run['mass']:.3f} kg "
-                     f"(from the model), control dt {run['dt']:g} s")
+                     f"(from the model), control dt {run['dt']:g} s; {note}")
     lines.append("")
     return "\n".join(lines)

@@ -28,6 +28,7 @@ def bench_config(cfg: dict, robots: int, seed: int, duration: float, command, de
     c["env"]["num_envs"] = int(robots)
     c["env"]["seed"] = int(seed)
     c["env"]["episode_length_s"] = float(duration) + 10.0  # never time out inside a trial
+    c["env"]["nthread"] = 0  # all cores (a training run may have been limited to share a machine)
     # native MuJoCo on the CPU, MuJoCo Warp on a GPU, whatever the policy was trained on
     c["env"]["backend"] = "mujoco" if device == "cpu" else "warp"
     c["env"]["device"] = device
@@ -55,6 +56,20 @@ def load(path: Path, device: str = "cpu"):
 def model_mass(env) -> float:
     """Total mass of the robot in the compiled scene (every body but the world), kg."""
     return float(np.asarray(env.mj_model.body_mass)[1:].sum())
+
+
+def model_matches(env, cfg: dict) -> bool | None:
+    """Whether the robot model simulated here is the one the policy was trained on (by sha256 of
+    robot.xml, recorded by the rl runner); None when the policy does not say."""
+    import hashlib
+
+    want = cfg["env"].get("robot_sha256")
+    if not want:
+        return None
+    have = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
+    if have != want:
+        log.warning("robot model %s differs from the one the policy was trained on", env.robot_xml)
+    return have == want
 
 
 def rollout(policy_path: Path, terrain, command, robots: int, duration: float, seed: int = 0,
@@ -108,7 +123,7 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
         mass = model_mass(env)
         out = {"pos": pos[: steps + 1], "energy_steps": energy[:steps], "terminated": term[:steps],
                "dt": float(env.dt), "mass": mass, "limb": cfg["env"]["limb"], "unstable": int(env.unstable_count),
-               "wall_s": time.time() - t0}
+               "wall_s": time.time() - t0, "model_matches_policy": model_matches(env, cfg)}
     finally:
         env.close()
     return out

@@ -161,6 +161,8 @@ def run_traverse(
                               energy_steps=raw["energy_steps"], terminated=raw["terminated"],
                               start_xy=raw["start_xy"])
             run["wall_s"] = raw.get("wall_s")
+            run["model_matches_policy"] = raw.get("model_matches_policy")
+            run["unstable"] = raw.get("unstable")
             s = run["summary"]
             say(f"{limb} {d}: {s['completed']}/{s['robots']} completed")
             runs[f"{limb}/{d}"] = run
