@@ -1,0 +1,30 @@
+"""The shipped flat-terrain policies load with load_policy and drive today's robot without NaN."""
+
+import json
+
+import pytest
+import torch
+
+from linkforge.rl.policy import load_policy, make_eval_env
+from tests.conftest import ROOT
+
+POLICIES = ROOT / "examples" / "policies"
+
+
+@pytest.mark.parametrize("limb", ["bennett", "planar", "spherical"])
+def test_shipped_policy_plays(limb, robot_cache):
+    folder = POLICIES / limb
+    assert (folder / "policy.pt").exists() and (folder / "config.json").exists()
+    policy, cfg = load_policy(folder)
+    assert cfg["env"]["limb"] == limb and cfg["terrain"]["kind"] == "flat"
+    meta = json.loads((folder / "policy.json").read_text())
+    env = make_eval_env(cfg, num_envs=4, command=(0.8, 0.0, 0.0), cache_dir=robot_cache)
+    try:
+        assert env.num_obs == meta["obs_dim"] and env.num_actions == meta["num_actions"]
+        obs = env.get_observations()
+        for _ in range(50):
+            obs, rew, dones, _ = env.step(policy(obs))
+        assert torch.isfinite(obs["policy"]).all() and torch.isfinite(env.base_pos).all()
+        assert env.unstable_count == 0
+    finally:
+        env.close()
