@@ -22,7 +22,15 @@ import numpy as np
 from linkforge.errors import LinkforgeError
 from linkforge.export.registry import register
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+def _templates_dir() -> Path:
+    """templates/ of a source checkout, else the copy a wheel installs under <prefix>/share/linkforge."""
+    import sys
+
+    src = Path(__file__).resolve().parents[2] / "templates"
+    return src if src.is_dir() else Path(sys.prefix) / "share" / "linkforge" / "templates"
+
+
+TEMPLATES = _templates_dir()
 SIDECAR_SCHEMA = "linkforge.closures/1"
 SITE_MASS = 1e-5  # kg, a frame link's mass (PyBullet gives links without <inertial> 1 kg)
 SITE_INERTIA = 1e-10  # kg m^2
