@@ -19,7 +19,7 @@ def test_warp_matches_native_two_worlds(robot_cache):
     warp = WarpBackend([m], 2, device="cpu")
     ids = torch.arange(2)
     qpos = torch.as_tensor(np.stack([info.home_qpos, info.home_qpos]))
-    qpos[:, 2] += torch.tensor([0.01, 0.03], dtype=torch.float64)  # two different drops
+    qpos[:, 2] += torch.tensor([0.06, 0.08], dtype=torch.float64)  # two different drops
     qvel = torch.zeros(2, m.nv, dtype=torch.float64)
     qvel[1, 0] = 0.2
     native.set_state(ids, qpos, qvel)
@@ -27,15 +27,20 @@ def test_warp_matches_native_two_worlds(robot_cache):
     g = torch.Generator().manual_seed(0)
     qi, vi = torch.as_tensor(info.act_qpos), torch.as_tensor(info.act_dof)
     target = 0.2 * torch.randn(2, m.nu, generator=g, dtype=torch.float64)
-    for _ in range(40):  # 0.2 s: falling onto the ground and pushing with PD torques
+    early = None
+    for k in range(60):  # 0.3 s: falling, landing and pushing with PD torques
         tau = (20.0 * (target - native.qpos[:, qi]) - 0.5 * native.qvel[:, vi]).clamp(-3, 3)
         native.step(tau)
         warp.step(tau.to(torch.float32))
+        if k == 9:
+            early = (warp.qpos.double() - native.qpos).abs()
     assert not warp.unstable().any() and not native.unstable().any()
-    # float32 on the GPU kernels vs float64 natively: trajectories agree to millimetres
+    # the first 50 ms (in the air: PD torques, loop closures): float32 Warp and float64 MuJoCo agree closely
+    assert early[:, 7:].max() < 5e-3, early
+    # after landing the two drift apart (float32, different contact ordering), but only a little
     dpos = (warp.qpos.double() - native.qpos).abs()
-    assert dpos[:, :3].max() < 5e-3, dpos[:, :3]
-    assert dpos[:, 7:].max() < 5e-2
+    assert dpos[:, :3].max() < 1e-2, dpos[:, :3]
+    assert dpos[:, 7:].max() < 0.15
     # and the two worlds stayed different (the batch is not one world copied)
     assert (native.qpos[0, 2] - native.qpos[1, 2]).abs() > 1e-4 or (native.qpos[0, 0] - native.qpos[1, 0]).abs() > 1e-4
     native.close()
