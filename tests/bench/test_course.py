@@ -95,3 +95,18 @@ def test_training_terrain_has_only_the_course_types():
     t = training_terrain(levels=5, columns=4)
     assert set(t.tile_types) == {"smooth_slope", "rough_slope"}
     assert t.levels == 5 and t.types == 4
+
+
+def test_env_terrain_lookups_off_the_map_stay_in_bounds():
+    import torch
+
+    from linkforge.bench.course import to_terrain
+
+    m = build_course(CourseSpec())
+    t = to_terrain(m, "sideways")
+    far = torch.tensor([-50.0, 50.0, 7.999, 8.0, 8.00001], dtype=torch.float32)
+    h = t.height_at(far, torch.zeros(5, dtype=torch.float32))
+    assert torch.isfinite(h).all()
+    h = t.height_at(torch.zeros(2), torch.tensor([-40.0, 100.0]))
+    assert torch.all(h == 0)
+    assert np.isfinite(t.height_at(np.array([99.0]), np.array([-99.0]))).all()
