@@ -182,8 +182,21 @@ def claims(results: dict) -> list[dict]:
     if r and slope:
         crossed = r["summary"]["blocks"][slope[0]]["crossed"]
         c["measured"] = f"{crossed}/{r['summary']['robots']} cross the slope"
-        c["verdict"] = REPRODUCED if crossed == 0 else NOT
-        c["detail"] = ""
+        # the claim is a contrast: the spherical limb fails where Bennett and planar limbs climb
+        others = {lb: _run(results, lb, "sideways") for lb in ("bennett", "planar")}
+        climbed = {lb: o["summary"]["blocks"][slope[0]]["crossed"] for lb, o in others.items() if o}
+        if crossed:
+            c["verdict"], c["detail"] = NOT, ""
+        elif climbed and not any(climbed.values()):
+            c["verdict"] = NOT
+            c["detail"] = ("no limb climbed the slope sideways in this run (" + ", ".join(
+                f"{lb} {n}/{others[lb]['summary']['robots']}" for lb, n in climbed.items())
+                + "), so the spherical limb's failure is no contrast")
+        else:
+            c["verdict"] = REPRODUCED
+            c["detail"] = ", ".join(f"{lb} sideways: {n}/{others[lb]['summary']['robots']} cross the slope"
+                                    for lb, n in climbed.items()) or "no bennett or planar sideways run to contrast"
+        c["measured"] += "".join(f"; {lb} {n}/{others[lb]['summary']['robots']}" for lb, n in climbed.items())
     else:
         c.update(measured="n/a", verdict=UNMEASURED, detail="needs a sideways spherical run")
     out.append(c)

@@ -61,3 +61,17 @@ def test_outputs_written(tmp_path):
 
     w, h = Image.open(tmp_path / "trajectories.png").size
     assert w > 500 and h > 500
+
+
+def test_spherical_slope_failure_needs_a_contrast():
+    runs = dict(PAPER_LIKE)
+    runs[("spherical", "sideways")] = (0.5, 50.0, 100)  # robot 0 falls on flat ground
+    res = synthetic_results(runs)
+    sph = res["runs"]["spherical/sideways"]
+    for r in sph["robots"]:  # make every spherical robot stop before the slope
+        r["blocks"]["slope"]["crossed"] = False
+    sph["summary"]["blocks"]["slope"]["crossed"] = 0
+    assert _verdicts(res)["spherical fails the slope sideways"] == REPRODUCED
+    for lb in ("bennett", "planar"):  # nobody climbs: the failure is no contrast
+        res["runs"][f"{lb}/sideways"]["summary"]["blocks"]["slope"]["crossed"] = 0
+    assert _verdicts(res)["spherical fails the slope sideways"] == NOT
