@@ -115,7 +115,7 @@ def _plot_curve(results: dict, key: str, ylabel: str, title: str, path: Path) ->
             m = np.asarray([np.nan if v is None else v for v in c[key]["mean"]], dtype=float)
             lo = np.asarray([np.nan if v is None else v for v in c[key]["lo"]], dtype=float)
             hi = np.asarray([np.nan if v is None else v for v in c[key]["hi"]], dtype=float)
-            ax.plot(x, m, color=_color(limb), lw=1.5, label=limb)
+            ax.plot(x, m, color=_color(limb), lw=1.5, marker="o", ms=2, label=limb)
             ax.fill_between(x, lo, hi, color=_color(limb), alpha=0.2, lw=0)
         ax.set_ylabel(ylabel)
         ax.set_title(f"{direction}", fontsize=9)
