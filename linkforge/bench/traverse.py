@@ -99,7 +99,7 @@ def write_outputs(results: dict, tmp: Path) -> list[str]:
     from linkforge.bench.plots import write_plots
     from linkforge.bench.report import render
 
-    (tmp / "results.json").write_text(json.dumps(results, indent=1) + "\n")
+    (tmp / "results.json").write_text(json.dumps(results, separators=(",", ":")) + "\n")
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n")
     w.writeheader()
