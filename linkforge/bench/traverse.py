@@ -66,6 +66,14 @@ def shipped_policy(limb: str) -> Path:
     return d
 
 
+def _display(p: Path) -> str:
+    """A path as the report shows it: relative to the working directory when inside it."""
+    try:
+        return str(Path(p).absolute().relative_to(Path.cwd()))
+    except ValueError:
+        return str(p)
+
+
 def resolve_policies(limbs: list[str], given: dict[str, Path]) -> dict[str, Path]:
     extra = set(given) - set(limbs)
     if extra:
@@ -156,7 +164,7 @@ def run_traverse(
             raw = run_course(pol[limb], limb=limb, spec=spec, direction=d, robots=robots, seed=seed,
                              time_limit=time_limit, command_speed=command_speed, device=device,
                              cache_dir=cache_dir, stall_time=stall_time)
-            run = measure_run(limb=limb, direction=d, policy=str(pol[limb]), mass=raw["mass"], dt=raw["dt"],
+            run = measure_run(limb=limb, direction=d, policy=_display(pol[limb]), mass=raw["mass"], dt=raw["dt"],
                               edges=spec.edges, block_names=spec.block_names, pos=raw["pos"],
                               energy_steps=raw["energy_steps"], terminated=raw["terminated"],
                               start_xy=raw["start_xy"])
