@@ -25,8 +25,10 @@ from linkforge.rl.policy import actor_from_checkpoint, make_eval_env
 SPEED, TARGET, MAX_FALLS = 0.8, 0.6, 0.05
 
 
-def measure(run: Path, robots: int, seconds: float, every: int = 1, stop_at_first: bool = False) -> list[dict]:
+def measure(run: Path, robots: int, seconds: float, every: int = 1, stop_at_first: bool = False,
+            from_iter: int = 0) -> list[dict]:
     cks = sorted((run / "checkpoints").glob("model_*.pt"), key=lambda p: int(p.stem.split("_")[1]))
+    cks = [c for c in cks if int(c.stem.split("_")[1]) >= from_iter]
     cks = cks[::every] if every > 1 else cks
     rows, env = [], None
     for ck in cks:
@@ -67,6 +69,7 @@ def main(argv=None):
     ap.add_argument("--seconds", type=float, default=8.0)
     ap.add_argument("--every", type=int, default=1, help="Measure every n-th checkpoint.")
     ap.add_argument("--first", action="store_true", help="Stop at the first checkpoint that walks.")
+    ap.add_argument("--from-iter", type=int, default=0, help="Skip checkpoints before this iteration.")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
     run = args.run
@@ -74,7 +77,7 @@ def main(argv=None):
         run = args.out
         subprocess.run([sys.executable, "-m", "linkforge.cli", "train", "--limb", args.limb, "--terrain", "flat",
                         "--iterations", str(args.iterations), "--out", str(run), "--quiet"], check=True)
-    rows = measure(run, args.robots, args.seconds, args.every, args.first)
+    rows = measure(run, args.robots, args.seconds, args.every, args.first, args.from_iter)
     first = next((r for r in rows if r["walks"]), None)
     if first:
         print(f"time to walk: {first['wall_min']:.1f} min of training ({first['steps'] / 1e6:.2f} M robot-steps, "
