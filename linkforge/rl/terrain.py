@@ -90,8 +90,9 @@ class Terrain:
             nx, ny = hmap.shape
             fx = fx.clamp(0, nx - 1.000001)
             fy = fy.clamp(0, ny - 1.000001)
-            i0 = fx.floor().long()
-            j0 = fy.floor().long()
+            # clamp the cell index too: in float32 nx - 1.000001 rounds to nx - 1 for large maps
+            i0 = fx.floor().long().clamp(0, nx - 2)
+            j0 = fy.floor().long().clamp(0, ny - 2)
             tx = (fx - i0).to(hmap.dtype)
             ty = (fy - j0).to(hmap.dtype)
             h00 = hmap[i0, j0]
@@ -105,8 +106,8 @@ class Terrain:
         nx, ny = self.heights.shape
         fx = np.clip((x - self.origin[0]) / self.horizontal_scale, 0, nx - 1.000001)
         fy = np.clip((y - self.origin[1]) / self.horizontal_scale, 0, ny - 1.000001)
-        i0 = np.floor(fx).astype(int)
-        j0 = np.floor(fy).astype(int)
+        i0 = np.clip(np.floor(fx).astype(int), 0, nx - 2)
+        j0 = np.clip(np.floor(fy).astype(int), 0, ny - 2)
         tx, ty = fx - i0, fy - j0
         h = self.heights
         return (h[i0, j0] * (1 - tx) * (1 - ty) + h[i0 + 1, j0] * tx * (1 - ty)

@@ -119,3 +119,15 @@ def _params():
     from linkforge.rl.terrain import DEFAULT_TILE_PARAMS
 
     return dict(DEFAULT_TILE_PARAMS)
+
+
+def test_height_at_off_the_map_stays_at_the_edge():
+    """Points beyond the map read the edge height, in float32 too (large maps round nx - 1 - eps)."""
+    h = np.zeros((2001, 3))
+    h[-1, :] = 0.7
+    t = Terrain(heights=h, horizontal_scale=0.1)
+    x = torch.tensor([199.99, 200.0, 250.0, -5.0], dtype=torch.float32)
+    y = torch.tensor([0.1, 0.1, 0.1, 0.1], dtype=torch.float32)
+    out = t.height_at(x, y)
+    assert torch.isfinite(out).all() and abs(float(out[2]) - 0.7) < 1e-5 and abs(float(out[3])) < 1e-6
+    assert abs(float(t.height_at(np.array(250.0), np.array(0.1))) - 0.7) < 1e-9
