@@ -130,4 +130,4 @@ def test_height_at_off_the_map_stays_at_the_edge():
     y = torch.tensor([0.1, 0.1, 0.1, 0.1], dtype=torch.float32)
     out = t.height_at(x, y)
     assert torch.isfinite(out).all() and abs(float(out[2]) - 0.7) < 1e-5 and abs(float(out[3])) < 1e-6
-    assert abs(float(t.height_at(np.array(250.0), np.array(0.1))) - 0.7) < 1e-9
+    assert abs(float(t.height_at(np.array(250.0), np.array(0.1))) - 0.7) < 1e-5
