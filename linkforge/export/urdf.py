@@ -22,6 +22,7 @@ import numpy as np
 from linkforge.errors import LinkforgeError
 from linkforge.export.registry import register
 
+
 def _templates_dir() -> Path:
     """templates/ of a source checkout, else the copy a wheel installs under <prefix>/share/linkforge."""
     import sys
