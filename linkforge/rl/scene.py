@@ -36,6 +36,19 @@ def default_cache_dir() -> Path:
     return Path(os.environ.get("LINKFORGE_CACHE", Path.home() / ".cache" / "linkforge")) / "rl"
 
 
+def _builder_digest() -> str:
+    """A digest of the code that writes robot.xml (design, kinematics, mesh, model, export), so a
+    cached build is never reused after that code changed."""
+    import linkforge
+
+    root = Path(linkforge.__file__).parent
+    h = hashlib.sha1()
+    for pkg in ("design", "kinematics", "mesh", "model", "export"):
+        for f in sorted((root / pkg).rglob("*.py")):
+            h.update(f.read_bytes())
+    return h.hexdigest()[:12]
+
+
 def robot_xml_path(limb: str, model: str = "closed", cache_dir: Path | None = None) -> Path:
     """Build (once, cached by design) the MJCF of a preset limb and return its robot.xml."""
     from linkforge import __version__
@@ -43,8 +56,8 @@ def robot_xml_path(limb: str, model: str = "closed", cache_dir: Path | None = No
     from linkforge.design.presets import for_limb
 
     design = for_limb(limb)
-    key = hashlib.sha1(json.dumps([design.to_dict(), model, __version__], sort_keys=True, default=str)
-                       .encode()).hexdigest()[:10]
+    key = hashlib.sha1(json.dumps([design.to_dict(), model, __version__, _builder_digest()], sort_keys=True,
+                                  default=str).encode()).hexdigest()[:10]
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     out = root / f"{design.name}-{model}-{key}"
     rel = Path("mjcf/robot.xml") if model == "closed" else Path("open_chain/mjcf/robot.xml")
