@@ -150,7 +150,7 @@ def build(
             "design": design.to_dict(),
             "formats": names,
             "collision": collision,
-            "units": {"urdf, mjcf, usd, open_chain": "m", "meshes, print": "mm"},
+            "units": {"models": "m", "meshes": "mm", "print": "mm"},
             "files": [{"path": str(p.relative_to(tmp)), "sha256": _sha256(p)} for p in files],
         }
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")

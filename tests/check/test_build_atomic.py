@@ -26,7 +26,7 @@ def test_killed_midway_leaves_no_directory(tmp_path, sig):
     killed = False
     for _ in range(3):  # the build may win the race; try again
         proc = subprocess.Popen(_cmd(out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        for line in proc.stderr:
+        for line in proc.stdout:  # progress lines go to stdout, so a refusal stays one stderr line
             if "writing" in line:  # inside the temporary directory now
                 proc.send_signal(sig)
                 killed = True
