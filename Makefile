@@ -18,10 +18,10 @@ $(BIN)/python:
 # torch first, pinned to the CPU build on this machine's disk, so rsl-rl-lib does not pull a CUDA build.
 $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/pip install -q "torch==2.13.0" || $(BIN)/pip install -q "torch>=2.2,<=2.14.1" --index-url https://download.pytorch.org/whl/cpu
-	$(BIN)/pip install -q -e ".[train,dev]"
+	$(BIN)/pip install -q -e ".[train,warp,dev]"
 	touch $(STAMP)
 
-install: $(STAMP) system-deps  ## make .venv and install linkforge with the train and dev extras
+install: $(STAMP) system-deps  ## make .venv and install linkforge with the train, warp and dev extras
 
 # check_urdf (liburdfdom-tools), OSMesa for offscreen MuJoCo rendering, ffmpeg for videos.
 system-deps:  ## Debian packages the tests use (check_urdf, OSMesa, ffmpeg); skipped when present

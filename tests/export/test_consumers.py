@@ -10,16 +10,20 @@ from tests.export import consumers
 from tests.export.conftest import LIMBS
 
 FORMATS = sorted(load_all())
+HERE = [f for f in FORMATS if f in consumers.CONSUMERS]
 
 
-@pytest.mark.parametrize("fmt", FORMATS)
+def test_every_registered_format_has_a_consumer_test():
+    """A new simulator format fails here until a consumer test loads it (here or where named)."""
+    reg = load_all()
+    for fmt in FORMATS:
+        if fmt in consumers.CONSUMERS or fmt in consumers.ELSEWHERE:
+            continue
+        assert getattr(reg[fmt].fn, "needs", "model") != "model", (
+            f"format {fmt!r} has no consumer test: add one to tests/export/consumers.py")
+
+
+@pytest.mark.parametrize("fmt", HERE)
 @pytest.mark.parametrize("limb", LIMBS)
 def test_format_loads_in_its_consumer(builds, limb, fmt):
-    if fmt in consumers.ELSEWHERE:
-        pytest.skip(consumers.ELSEWHERE[fmt])
-    if fmt not in consumers.CONSUMERS:
-        reg = load_all()[fmt]
-        if getattr(reg.fn, "needs", "model") != "model":
-            pytest.skip(f"{fmt} is a print/design file, not a simulator model")
-        pytest.fail(f"format {fmt!r} has no consumer test: add one to tests/export/consumers.py")
     consumers.CONSUMERS[fmt](builds(limb), limb)
