@@ -6,7 +6,6 @@ meshes, and every exporter reads the same parts and model.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import logging
 from dataclasses import dataclass, field
@@ -18,7 +17,7 @@ import numpy as np
 from linkforge import __version__
 from linkforge.design.params import RobotDesign
 from linkforge.export.registry import load_all, parse_formats
-from linkforge.export.writer import atomic_output_dir
+from linkforge.export.writer import atomic_output_dir, sha256_file
 from linkforge.kinematics.limb import CoaxialLimb
 
 log = logging.getLogger(__name__)
@@ -96,14 +95,6 @@ def _kinematics_md(design: RobotDesign, rep: dict) -> str:
     return "\n".join(lines)
 
 
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 def build(
     design: RobotDesign,
     out: Path,
@@ -151,7 +142,7 @@ def build(
             "formats": names,
             "collision": collision,
             "units": {"models": "m", "meshes": "mm", "print": "mm"},
-            "files": [{"path": str(p.relative_to(tmp)), "sha256": _sha256(p)} for p in files],
+            "files": [{"path": str(p.relative_to(tmp)), "sha256": sha256_file(p)} for p in files],
         }
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
         written = [p.relative_to(tmp) for p in files] + [Path("manifest.json")]

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from linkforge.bench.errors import StudyError
-from linkforge.export.writer import write_atomic
+from linkforge.export.writer import sha256_file, write_atomic
 
 log = logging.getLogger(__name__)
 
@@ -29,12 +29,7 @@ def hash_json(value) -> str:
     return hashlib.sha256(json.dumps(value, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def hash_file(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
+hash_file = sha256_file
 
 
 def files_of(root: Path, paths) -> list[Path]:

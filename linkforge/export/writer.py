@@ -43,6 +43,17 @@ def atomic_output_dir(out: Path, force: bool = False):
         raise
 
 
+def sha256_file(path: Path) -> str:
+    """sha256 of a file's bytes, read in 1 MiB chunks."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
 def write_atomic(path: Path, data: bytes | str) -> None:
     """Write one file atomically (temporary file in the same directory, then rename)."""
     path = Path(path)
