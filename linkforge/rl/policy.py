@@ -59,6 +59,18 @@ def actor_from_checkpoint(d: dict):
     return actor
 
 
+def _policy_fn(net, device):
+    """obs (a TensorDict with a "policy" group, or a tensor) -> actions, without autograd."""
+    import torch
+
+    def policy_fn(obs):
+        x = obs["policy"] if not isinstance(obs, torch.Tensor) else obs
+        with torch.inference_mode():
+            return net(x.to(device, torch.float32))
+
+    return policy_fn
+
+
 def load_policy(path, device: str = "cpu"):
     kind, file, cfg_file = _resolve(Path(path))
     if kind == "jit":
@@ -68,23 +80,13 @@ def load_policy(path, device: str = "cpu"):
         net = torch.jit.load(str(file), map_location=device)
         net.eval()
 
-        def policy_fn(obs):
-            x = obs["policy"] if not isinstance(obs, torch.Tensor) else obs
-            with torch.inference_mode():
-                return net(x.to(device, torch.float32))
-
-        return policy_fn, env_cfg
+        return _policy_fn(net, device), env_cfg
     d = torch.load(file, map_location=device, weights_only=False)
     env_cfg = d["env_cfg"]
     net = actor_from_checkpoint(d).as_jit().to(device)
     net.eval()
 
-    def policy_fn(obs):
-        x = obs["policy"] if not isinstance(obs, torch.Tensor) else obs
-        with torch.inference_mode():
-            return net(x.to(device, torch.float32))
-
-    return policy_fn, env_cfg
+    return _policy_fn(net, device), env_cfg
 
 
 def eval_config(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), terrain: str | None = None,
