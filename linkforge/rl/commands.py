@@ -39,15 +39,19 @@ def _num(v, fmt="{:.3g}"):
               help="A TOML file to use instead of the limb's configs/<limb>.toml.")
 @click.option("--threads", type=int, default=0, show_default=True,
               help="CPU threads for physics and PPO (0: all cores). Use 1 per run when several runs share a machine.")
+@click.option("--init-from", "init_from", type=click.Path(path_type=Path), default=None,
+              help="Start from a trained policy: a run, a checkpoint, or a policy folder with weights.pt "
+                   "(e.g. examples/policies/bennett). Height-sample inputs it lacks start at zero weight.")
 @click.option("--quiet", is_flag=True, help="One log line per checkpoint instead of the live panel.")
 def train(limb, model, terrain, envs, iterations, backend, device, seed, out, resume, save_interval, config_path,
-          threads, quiet):
+          threads, init_from, quiet):
     """Train a locomotion policy with PPO (rsl_rl) on the closed-loop robot.
 
     \b
     Example:
       linkforge train --limb bennett --terrain flat --envs 512 --iterations 300 --out runs/bennett_flat
       linkforge train --out runs/bennett_flat --resume
+      linkforge train --limb bennett --terrain traverse --init-from examples/policies/bennett --out runs/b_trav
     """
     from rich.console import Console
     from rich.live import Live
@@ -105,7 +109,7 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
     try:
         stats = run_train(limb=limb, model=model, terrain=terrain, envs=envs, iterations=iterations, backend=backend,
                           device=device, seed=seed, out=out, resume=resume, overrides=overrides, callback=cb,
-                          on_start=on_start, config_path=config_path)
+                          on_start=on_start, config_path=config_path, init_from=init_from)
     finally:
         if live["obj"] is not None:
             live["obj"].stop()

@@ -2,7 +2,8 @@
 
 Both take one tensor `obs` (N, obs_dim), the env's "policy" observation group, and return the
 deterministic actions (N, num_actions). config.json (the training config) is written beside them,
-so `load_policy` and `linkforge play` accept the exported folder directly.
+so `load_policy` and `linkforge play` accept the exported folder directly; weights.pt (actor and
+critic, no optimizer) lets `linkforge train --init-from` continue from it.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 import torch
 
 from linkforge.rl.policy import _resolve, actor_from_checkpoint
-from linkforge.rl.runner import RunError, atomic_write_text
+from linkforge.rl.runner import RunError, atomic_torch_save, atomic_write_text
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +42,10 @@ def export_policy(run, out=None, onnx: bool = False) -> list[Path]:
                           input_names=m.input_names, output_names=m.output_names,
                           dynamic_axes={"obs": {0: "batch"}, "actions": {0: "batch"}}, dynamo=False)
         written.append(target)
+    from linkforge.rl.warmstart import WEIGHTS, weights_only
+
+    atomic_torch_save(weights_only(d), out / WEIGHTS)  # actor + critic, for `linkforge train --init-from`
+    written.append(out / WEIGHTS)
     cfg = dict(d["env_cfg"])
     cfg["env"] = dict(cfg["env"], nthread=0)  # the deployed config uses all cores
     atomic_write_text(out / "config.json", json.dumps(cfg, indent=1) + "\n")

@@ -218,8 +218,11 @@ def _tb_name(k: str) -> str:
 def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", envs: int | None = None,
           iterations: int | None = None, backend: str = "mujoco", device: str = "cpu", seed: int = 0,
           out: Path | str = "runs/default", resume: bool = False, overrides: dict | None = None,
-          callback=None, on_start=None, config_path: Path | None = None, cache_dir: Path | None = None) -> dict:
+          callback=None, on_start=None, config_path: Path | None = None, cache_dir: Path | None = None,
+          init_from: Path | str | None = None) -> dict:
     """Train one policy into `out` (config.json, checkpoints/, tb/, status.json).
+
+    init_from: start from another run's actor and critic (linkforge.rl.warmstart); a new run only.
 
     iterations is the run's total: a resumed run stops where the uninterrupted one would have.
     """
@@ -235,6 +238,8 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         if device in ("cuda", "gpu"):
             device = f"cuda:{local}"
         seed = int(seed) + rank
+    if resume and init_from is not None:
+        raise RunError("init-from starts a new run: a resumed run continues from its own checkpoint")
     if resume:
         if not cfg_file.exists():
             raise RunError(f"run = {str(out)!r} has no config.json to resume from (start it without --resume)")
@@ -257,6 +262,11 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         cfg = load_config(limb, merge(over, overrides or {}), path=config_path)
         if latest_checkpoint(out) is not None:
             raise RunError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
+        if init_from is not None:
+            from linkforge.rl.warmstart import load_weights
+
+            load_weights(init_from)  # refuse a bad source before the run directory exists
+            cfg["env"]["init_from"] = str(init_from)  # recorded with the run (and its shipped policy)
         out.mkdir(parents=True, exist_ok=True)
         atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
     if iterations is not None:
@@ -280,6 +290,11 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         if ck is not None:
             trainer.load(ck)
             log.info("resumed from %s (iteration %d)", ck, trainer.iteration)
+    elif init_from is not None:
+        from linkforge.rl.warmstart import warm_start
+
+        src = warm_start(trainer.alg, init_from)
+        log.info("initialised from %s (iteration %d, %d observations)", src["file"], src["iteration"], src["obs_dim"])
     total = int(cfg["train"]["max_iterations"])
     if on_start is not None:
         on_start(env, trainer, total)
