@@ -42,6 +42,9 @@ PRESETS: dict = {
             "iterations": 300,
             "backend": "mujoco",
             "device": "cpu",
+            # warm start: "shipped" fine-tunes examples/policies/<limb> (the flat-terrain policies), a
+            # path (may contain {limb}) starts from that policy, "" trains from scratch
+            "init_from": "shipped",
             "overrides": {},  # merged into every limb's rl config (linkforge.rl.config sections)
             "limb": {},  # per-limb overrides, e.g. {"planar": {"rewards": {...}}}
         },
@@ -60,6 +63,7 @@ PRESETS: dict = {
             "iterations": 1500,
             "backend": "warp",
             "device": "cuda",
+            "init_from": "",
             "overrides": {"terrain": {"levels": 10, "columns": 20,
                                       "proportions": [0.1, 0.1, 0.35, 0.25, 0.2]}},
             "limb": {},
@@ -133,6 +137,11 @@ def _validate(cfg: dict) -> None:
         raise BenchError(f"traverse robots = {cfg['traverse']['robots']!r} is invalid: it must be an integer >= 1")
     for d in cfg["traverse"]["directions"]:
         parse_directions(d)
+    for limb in cfg["limbs"]:
+        src = init_source(t, limb)
+        if src is not None and not src.exists():
+            raise BenchError(f"train init_from = {str(src)!r} does not exist for {limb}: give a policy folder or run, "
+                             f"\"shipped\", or \"\" to train from scratch")
     if t["terrain"] not in ("flat", "rough", "traverse"):
         raise BenchError(f"train terrain = {t['terrain']!r} is unknown: choose flat, rough or traverse")
 
@@ -155,6 +164,18 @@ def _build_stage(root: Path, limb: str) -> Stage:
                  [out], run)
 
 
+def init_source(tcfg: dict, limb: str) -> Path | None:
+    """The policy a limb's training starts from (the train section's init_from), or None."""
+    src = str(tcfg.get("init_from") or "")
+    if not src:
+        return None
+    if src == "shipped":
+        from linkforge.bench.traverse import SHIPPED_POLICIES
+
+        return SHIPPED_POLICIES / limb
+    return Path(src.format(limb=limb))
+
+
 def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool = False) -> Stage:
     from linkforge.rl.runner import latest_checkpoint
 
@@ -162,11 +183,16 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
     iters = int(tcfg["iterations"])
     ckpt = f"train/{limb}/checkpoints/model_{iters}.pt"
     build_name = f"build/{limb}"
+    init = init_source(tcfg, limb)
 
     def inputs():
+        from linkforge.export.writer import sha256_file
+        from linkforge.rl.warmstart import weights_file
+
         return {"train": {k: v for k, v in tcfg.items() if k != "limb"},
                 "limb_overrides": tcfg.get("limb", {}).get(limb, {}), "seed": cfg["seed"],
-                "build": hash_outputs(root, [build_name])}
+                "build": hash_outputs(root, [build_name]),
+                "init_from": sha256_file(weights_file(init)) if init is not None else None}
 
     def run():
         from linkforge.rl.runner import train
@@ -192,7 +218,7 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
 
         train(limb=limb, model=tcfg["model"], terrain=tcfg["terrain"], envs=int(tcfg["envs"]), iterations=iters,
               backend=tcfg["backend"], device=tcfg["device"], seed=int(cfg["seed"]), out=run_dir, resume=resume,
-              overrides=over, callback=cb, cache_dir=root / "cache")
+              overrides=over, callback=cb, cache_dir=root / "cache", init_from=None if resume else init)
 
     return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run)
 
@@ -286,7 +312,10 @@ def render_study(root: Path, cfg: dict) -> str:
     lines = ["# linkforge study", "",
              f"Preset `{cfg['preset']}`, limbs {', '.join(cfg['limbs'])}, seed {cfg['seed']}. Training: "
              f"{t['iterations']} PPO iterations x {t['envs']} robots x 24 steps per limb on terrain "
-             f"`{t['terrain']}` ({t['backend']} on {t['device']}, model `{t['model']}`).", "",
+             f"`{t['terrain']}` ({t['backend']} on {t['device']}, model `{t['model']}`), "
+             + (f"starting from the policies `{t['init_from']}`"
+                + (" (examples/policies/<limb>, trained on flat ground)" if t["init_from"] == "shipped" else "")
+                if t.get("init_from") else "from scratch") + ".", "",
              "| stage | wall time of its last run (s) |", "|---|---|"]
     for k, v in walls.items():
         lines.append(f"| {k} | {v:.0f} |")

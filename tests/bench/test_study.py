@@ -37,6 +37,9 @@ def test_study_runs_skips_and_resumes(tmp_path):
     assert s == {"build/bennett": "ran", "train/bennett": "ran", "traverse": "ran", "report": "ran"}
     assert (out / "build/bennett/mjcf/robot.xml").exists()
     assert (out / "train/bennett/checkpoints/model_1.pt").exists()
+    # the CPU preset fine-tunes the shipped flat-terrain policy instead of starting from scratch
+    run_cfg = json.loads((out / "train/bennett/config.json").read_text())
+    assert run_cfg["env"]["init_from"].endswith("examples/policies/bennett")
     report = (out / "report.md").read_text()
     assert "## Traverse benchmark" in report and "(traverse/trajectories.png)" in report
 
@@ -76,7 +79,12 @@ def test_config_refusals(tmp_path):
         load_study_config(iterations=0)
     with pytest.raises(BenchError, match="does not exist"):
         load_study_config(path=tmp_path / "none.toml")
+    nowhere = tmp_path / "nowhere.toml"
+    nowhere.write_text(f'[train]\ninit_from = "{tmp_path}/{{limb}}-missing"\n')
+    with pytest.raises(BenchError, match="bennett-missing' does not exist for bennett"):
+        load_study_config(path=nowhere)
     g = load_study_config(preset="gpu")
+    assert g["train"]["init_from"] == ""  # the paper's scale trains from scratch
     assert g["train"]["envs"] == 2048 and g["train"]["terrain"] == "rough"
     assert g["train"]["overrides"]["terrain"]["proportions"] == [0.1, 0.1, 0.35, 0.25, 0.2]
     c = load_study_config()
