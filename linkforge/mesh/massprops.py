@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
+from linkforge.inertia import combine_parts
 from linkforge.mesh.types import MassProps
 
 
@@ -38,13 +39,7 @@ def cylinder(mass: float, radius: float, length: float, centre, axis, inner: flo
 
 
 def combine(items: list[MassProps]) -> MassProps:
-    m = sum(p.mass for p in items)
-    com = sum(p.mass * p.com for p in items) / m
-    inertia = np.zeros((3, 3))
-    for p in items:
-        d = p.com - com
-        inertia += p.inertia + p.mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
-    return MassProps(m, com, 0.5 * (inertia + inertia.T))
+    return MassProps(*combine_parts(items))
 
 
 def transform(p: MassProps, T: np.ndarray) -> MassProps:

@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from linkforge.inertia import combine_parts
+
 JOINT_TYPES = ("revolute", "continuous", "fixed", "free")
 GEOM_KINDS = ("capsule", "box", "sphere", "cylinder", "mesh")
 # What a collision geom is for; exporters map roles to contact filtering.
@@ -35,13 +37,7 @@ class Inertial:
 
 def combine(parts: list[Inertial]) -> Inertial:
     """Mass properties of rigidly joined parts given in one frame (parallel-axis theorem)."""
-    m = sum(p.mass for p in parts)
-    com = sum(p.mass * p.com for p in parts) / m
-    inertia = np.zeros((3, 3))
-    for p in parts:
-        d = p.com - com
-        inertia += p.inertia + p.mass * (d @ d * np.eye(3) - np.outer(d, d))
-    return Inertial(m, com, 0.5 * (inertia + inertia.T))
+    return Inertial(*combine_parts(parts))
 
 
 @dataclass(frozen=True, eq=False)
