@@ -51,7 +51,9 @@ class FFmpegWriter:
 
 
 def play(run, video=None, terrain=None, seconds: float = 10.0, command=(0.8, 0.0, 0.0), envs: int = 1,
-         width: int = 640, height: int = 480, cache_dir=None) -> dict:
+         width: int = 640, height: int = 480, cache_dir=None, camera=(1.6, -20.0, 120.0)) -> dict:
+    """Run a policy at a fixed command; with `video`, render the first robot to an MP4 under a
+    tracking camera at (distance m, elevation deg, azimuth deg)."""
     policy_fn, env_cfg = load_policy(run)
     env = make_eval_env(env_cfg, num_envs=envs, command=command, terrain=terrain, visual=video is not None,
                         cache_dir=cache_dir)
@@ -73,7 +75,7 @@ def play(run, video=None, terrain=None, seconds: float = 10.0, command=(0.8, 0.0
             cam = mujoco.MjvCamera()
             cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
             cam.trackbodyid = env.info.base_body
-            cam.distance, cam.elevation, cam.azimuth = 1.6, -20.0, 120.0
+            cam.distance, cam.elevation, cam.azimuth = (float(c) for c in camera)
             writer = FFmpegWriter(Path(video), width, height, 1.0 / env.dt)
 
             def frame_cb(k):

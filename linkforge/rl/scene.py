@@ -136,6 +136,22 @@ def add_ground(spec: mujoco.MjSpec, terrain: Terrain, friction: float = 1.0):
     return g
 
 
+def _dress(spec: mujoco.MjSpec, ground) -> None:
+    """For videos only: a sky and a 0.25 m checker on the ground, so that walking shows as motion
+    under a tracking camera. Physics is untouched."""
+    T = mujoco.mjtTexture
+    sky = spec.add_texture(name="linkforge_sky", type=T.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+                           width=256, height=256)
+    sky.rgb1, sky.rgb2 = [0.62, 0.74, 0.86], [0.12, 0.16, 0.22]
+    grid = spec.add_texture(name="linkforge_grid", type=T.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+                            width=256, height=256)
+    grid.rgb1, grid.rgb2 = [0.58, 0.62, 0.66], [0.46, 0.5, 0.54]
+    mat = spec.add_material(name="linkforge_grid", texuniform=True, texrepeat=[2.0, 2.0])
+    mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "linkforge_grid"
+    ground.material = "linkforge_grid"
+    ground.rgba = [1, 1, 1, 1]
+
+
 def load_scene(robot_xml: Path, terrain: Terrain, visual: bool = False, torque_limits: np.ndarray | None = None,
                friction: float = 1.0, dt: float | None = None) -> tuple[mujoco.MjModel, SceneInfo, mujoco.MjSpec]:
     """Compile robot + ground + sensors. torque_limits: per-actuator |ctrl| bound (N m)."""
@@ -159,7 +175,9 @@ def load_scene(robot_xml: Path, terrain: Terrain, visual: bool = False, torque_l
     else:
         spec.meshdir = str((robot_xml.parent / (spec.meshdir or "")).resolve())
     wb = spec.worldbody
-    add_ground(spec, terrain, friction)
+    ground = add_ground(spec, terrain, friction)
+    if visual:
+        _dress(spec, ground)
     light = wb.add_light()
     light.pos = [0, 0, 4]
     light.dir = [0, 0, -1]
