@@ -1,10 +1,14 @@
-"""The shipped flat-terrain policies load with load_policy and drive today's robot without NaN."""
+"""The shipped flat-terrain policies load with load_policy, were trained on the robot that today's
+build writes, and walk it: at a 0.8 m/s command, at least 0.6 m/s (the time-to-walk bar) with no falls."""
 
+import hashlib
 import json
+from pathlib import Path
 
 import pytest
 import torch
 
+from linkforge.rl.evaluate import evaluate
 from linkforge.rl.policy import load_policy, make_eval_env
 from tests.conftest import ROOT
 
@@ -26,5 +30,11 @@ def test_shipped_policy_plays(limb, robot_cache):
             obs, rew, dones, _ = env.step(policy(obs))
         assert torch.isfinite(obs["policy"]).all() and torch.isfinite(env.base_pos).all()
         assert env.unstable_count == 0
+        # a change to the builder that changes robot.xml must come with retrained policies
+        today = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
+        assert (folder / "robot.sha256").read_text().strip() == today == cfg["env"]["robot_sha256"]
+        env.reset()
+        r = evaluate(policy, env, seconds=5.0, warmup_s=2.0)
+        assert r["mean_forward_speed"] >= 0.6 and r["falls"] == 0, r
     finally:
         env.close()
