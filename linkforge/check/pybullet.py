@@ -17,6 +17,7 @@ links at this step), force limited to the motor's stall torque from the sidecar.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import time
@@ -166,6 +167,21 @@ def _setup(p, client: int, gravity: bool = True) -> None:
     p.setGravity(0.0, 0.0, -9.81 if gravity else 0.0, physicsClientId=client)
 
 
+@contextlib.contextmanager
+def _fixed_session(build_dir: Path, urdf_dir: Path):
+    """A DIRECT client with the robot of `urdf_dir` on a fixed base: (client, robot, the build's
+    limb kinematics, motors per leg); disconnected on exit."""
+    p = _pb()
+    design = load_design(build_dir)
+    client = _connect()
+    try:
+        _setup(p, client)
+        rb = _Robot(p, load_robot(urdf_dir, client, fixed_base=True))
+        yield client, rb, CoaxialLimb(design.limb), 4 if design.limb.wheel else 3
+    finally:
+        p.disconnect(physicsClientId=client)
+
+
 def _trajectories(rb: _Robot, limb: CoaxialLimb, t: np.ndarray) -> dict:
     from linkforge.model.open_chain import chain_to_motor
 
@@ -186,15 +202,9 @@ def check_closed(build_dir: Path) -> list:
     urdf_dir = Path(build_dir) / "urdf"
     if not any(urdf_dir.glob("*.closures.json")):
         return []
-    design = load_design(build_dir)
-    limb = CoaxialLimb(design.limb)
-    per_leg = 4 if design.limb.wheel else 3
-    client = _connect()
     rows = []
-    try:
+    with _fixed_session(build_dir, urdf_dir) as (client, rb, limb, per_leg):
         # --- driven trajectory ----------------------------------------------------------------
-        _setup(p, client)
-        rb = _Robot(p, load_robot(urdf_dir, client, fixed_base=True))
         if not rb.legs:
             raise CheckError(f"{urdf_dir} sidecar lists no legs: rebuild with this linkforge version")
         n = int(round(DURATION / DT))
@@ -234,8 +244,6 @@ def check_closed(build_dir: Path) -> list:
         rows.append(row(SIM, "closed", "robot", "constraints", len(rb.lo.constraints), None, "",
                         note=f"JOINT_POINT2POINT; trajectory stepped in {wall:.1f} s"))
         rows += _passive(p, client, urdf_dir, rb.legs)
-    finally:
-        p.disconnect(physicsClientId=client)
     return rows
 
 
@@ -287,14 +295,8 @@ def check_open_chain(build_dir: Path) -> list:
     if not any((base / "urdf").glob("*.closures.json")) or not (base / "mapping.json").is_file():
         return []
     doc = json.loads((base / "mapping.json").read_text())
-    design = load_design(build_dir)
-    limb = CoaxialLimb(design.limb)
-    per_leg = 4 if design.limb.wheel else 3
-    client = _connect()
     rows = []
-    try:
-        _setup(p, client)
-        rb = _Robot(p, load_robot(base / "urdf", client, fixed_base=True))
+    with _fixed_session(build_dir, base / "urdf") as (client, rb, limb, per_leg):
         t = np.arange(0.0, DURATION, 0.01)
         err = dict.fromkeys(rb.legs, 0.0)
         qs, chain = {}, {}
@@ -317,8 +319,6 @@ def check_open_chain(build_dir: Path) -> list:
             rows.append(row(SIM, "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",
                             note="motor angles through mapping.json, against the closed loop's foot"))
             rows.append(row(SIM, "open-chain", leg, "dof", rb.leg_dof(leg)[1], per_leg, "", "=="))
-    finally:
-        p.disconnect(physicsClientId=client)
     return rows
 
 
