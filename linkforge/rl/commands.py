@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import time
 from pathlib import Path
 
@@ -134,6 +135,10 @@ def play(run, video, terrain, seconds, command, envs, width, height):
     Example:
       linkforge play examples/policies/bennett --video bennett.mp4
     """
+    if video is not None:
+        # mujoco picks its OpenGL backend when it is first imported: choose the CPU one before that
+        # (a user's MUJOCO_GL=egl or glfw wins)
+        os.environ.setdefault("MUJOCO_GL", "osmesa")
     from linkforge.rl.play import play as run_play
 
     if envs < 1:
