@@ -59,3 +59,20 @@ def test_study_policy_plays_on_the_course_terrain(limb, robot_cache):
         assert torch.isfinite(obs["policy"]).all() and env.unstable_count == 0
     finally:
         env.close()
+
+
+def test_shipped_wheel_leg_policy_rolls(robot_cache):
+    """examples/policies/bennett-wheel (16 actions, height samples): trained on today's wheel-leg
+    robot, and it drives forward on flat ground at a 0.6 m/s command (the wheel benchmark's)."""
+    folder = POLICIES / "bennett-wheel"
+    policy, cfg = load_policy(folder)
+    assert cfg["env"]["limb"] == "bennett-wheel" and cfg["terrain"]["measure_heights"]
+    env = make_eval_env(cfg, num_envs=4, command=(0.6, 0.0, 0.0), terrain="flat", cache_dir=robot_cache)
+    try:
+        assert env.num_actions == 16
+        today = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
+        assert (folder / "robot.sha256").read_text().strip() == today
+        r = evaluate(policy, env, seconds=4.0, warmup_s=1.0)
+        assert r["mean_forward_speed"] >= 0.3 and r["falls"] == 0, r
+    finally:
+        env.close()
