@@ -213,38 +213,14 @@ def build_course(spec: CourseSpec | None = None) -> CourseMap:
     return CourseMap(spec=spec, heights=h, origin=(float(x[0]), float(y[0])), start=(0.0, 0.0, 0.0))
 
 
-def _edge_safe_terrain_class():
-    """The RL `Terrain` with height look-ups clamped a hundredth of a cell inside the map, so that a
-    robot that walks off the course's edge (in float32) never indexes past the height array."""
-    from linkforge.rl.terrain import Terrain
-
-    class EdgeSafeTerrain(Terrain):
-        def height_at(self, x, y):
-            if self.heights is None:
-                return super().height_at(x, y)
-            nx, ny = self.heights.shape
-            hs = self.horizontal_scale
-            lo_x, lo_y = self.origin
-            hi_x, hi_y = lo_x + (nx - 1.01) * hs, lo_y + (ny - 1.01) * hs
-            try:
-                import torch
-
-                if isinstance(x, torch.Tensor):
-                    return super().height_at(x.clamp(lo_x, hi_x), y.clamp(lo_y, hi_y))
-            except ImportError:  # pragma: no cover
-                pass
-            return super().height_at(np.clip(x, lo_x, hi_x), np.clip(y, lo_y, hi_y))
-
-    return EdgeSafeTerrain
-
-
 def to_terrain(course: CourseMap, direction: str = "forward"):
     """The course as the RL env's `Terrain`, laid along world +x (forward) or world +y (sideways).
 
     The robots start at the world origin facing +x either way; walking sideways (commanded +vy,
     to the robot's left) they traverse the course along +y. One spawn point: the start line.
     """
-    Terrain = _edge_safe_terrain_class()
+    from linkforge.rl.terrain import Terrain
+
     hs = course.horizontal_scale
     h = course.heights
     x0, y0 = course.origin  # course frame: progress, lateral

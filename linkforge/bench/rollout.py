@@ -58,20 +58,6 @@ def model_mass(env) -> float:
     return float(np.asarray(env.mj_model.body_mass)[1:].sum())
 
 
-def model_matches(env, cfg: dict) -> bool | None:
-    """Whether the robot model simulated here is the one the policy was trained on (by sha256 of
-    robot.xml, recorded by the rl runner); None when the policy does not say."""
-    import hashlib
-
-    want = cfg["env"].get("robot_sha256")
-    if not want:
-        return None
-    have = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
-    if have != want:
-        log.warning("robot model %s differs from the one the policy was trained on", env.robot_xml)
-    return have == want
-
-
 def rollout(policy_path: Path, terrain, command, robots: int, duration: float, seed: int = 0,
             limb: str | None = None, device: str = "cpu", stop=None, cache_dir=None, on_env=None) -> dict:
     """Step `robots` robots for `duration` seconds, or until every robot was terminated or marked
@@ -83,6 +69,7 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
     import torch
 
     from linkforge.rl.env import LinkforgeEnv
+    from linkforge.rl.policy import model_matches_policy
 
     policy, cfg = load(policy_path, device)
     if limb is not None and cfg["env"]["limb"] != limb:
@@ -123,7 +110,7 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
         mass = model_mass(env)
         out = {"pos": pos[: steps + 1], "energy_steps": energy[:steps], "terminated": term[:steps],
                "dt": float(env.dt), "mass": mass, "limb": cfg["env"]["limb"], "unstable": int(env.unstable_count),
-               "wall_s": time.time() - t0, "model_matches_policy": model_matches(env, cfg)}
+               "wall_s": time.time() - t0, "model_matches_policy": model_matches_policy(env, cfg)}
     finally:
         env.close()
     return out

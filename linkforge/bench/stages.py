@@ -29,8 +29,6 @@ def hash_json(value) -> str:
     return hashlib.sha256(json.dumps(value, sort_keys=True, default=str).encode()).hexdigest()
 
 
-hash_file = sha256_file
-
 
 def files_of(root: Path, paths) -> list[Path]:
     """Every file under the given paths (files or directories), relative to root, sorted."""
@@ -46,7 +44,7 @@ def files_of(root: Path, paths) -> list[Path]:
 
 def hash_outputs(root: Path, paths) -> str:
     """One hash over the named outputs' file contents (for a downstream stage's inputs)."""
-    return hash_json({str(p): hash_file(root / p) for p in files_of(root, paths)})
+    return hash_json({str(p): sha256_file(root / p) for p in files_of(root, paths)})
 
 
 @dataclass
@@ -83,7 +81,7 @@ def up_to_date(root: Path, stage: Stage, inputs_hash: str) -> tuple[bool, str]:
         f = Path(root) / rel
         if not f.is_file():
             return False, f"output {rel} missing"
-        if hash_file(f) != digest:
+        if sha256_file(f) != digest:
             return False, f"output {rel} changed"
     return True, ""
 
@@ -114,7 +112,7 @@ def run_stages(root: Path, stages: list[Stage], force: bool = False,
         missing = [p for p in st.outputs if not (root / p).exists()]
         if missing:
             raise StudyError(f"stage {st.name} finished without writing {', '.join(missing)}")
-        files = {str(p): hash_file(root / p) for p in files_of(root, st.outputs)}
+        files = {str(p): sha256_file(root / p) for p in files_of(root, st.outputs)}
         write_atomic(sp, json.dumps({"stage": st.name, "inputs": ih, "files": files, "wall_s": wall,
                                      "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}, indent=2) + "\n")
         done.append({"stage": st.name, "status": "ran", "wall_s": wall})

@@ -116,12 +116,20 @@ def make_eval_env(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), ter
     custom = terrain if isinstance(terrain, Terrain) else None
     cfg = eval_config(env_cfg, num_envs, command, None if custom is not None else terrain, episode_s)
     env = LinkforgeEnv(cfg, terrain=custom, visual=visual, cache_dir=cache_dir)
-    want = env_cfg["env"].get("robot_sha256")
-    if want:
-        import hashlib
-
-        have = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
-        if have != want:
-            log.warning("robot model %s differs from the one this policy was trained on (sha256 %s...)",
-                        env.robot_xml, want[:12])
+    model_matches_policy(env, env_cfg)
     return env
+
+
+def model_matches_policy(env, env_cfg: dict) -> bool | None:
+    """Whether `env` simulates the robot.xml the policy was trained on (its sha256, recorded by the rl
+    runner); warns when not; None when the policy does not record it."""
+    from linkforge.export.writer import sha256_file
+
+    want = env_cfg["env"].get("robot_sha256")
+    if not want:
+        return None
+    same = sha256_file(Path(env.robot_xml)) == want
+    if not same:
+        log.warning("robot model %s differs from the one this policy was trained on (sha256 %s...)",
+                    env.robot_xml, want[:12])
+    return same

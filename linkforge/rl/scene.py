@@ -8,6 +8,7 @@ step (legged_gym's way) so that the motor's torque-speed envelope can be applied
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import logging
@@ -36,6 +37,7 @@ def default_cache_dir() -> Path:
     return Path(os.environ.get("LINKFORGE_CACHE", Path.home() / ".cache" / "linkforge")) / "rl"
 
 
+@functools.cache
 def _builder_digest() -> str:
     """A digest of the code that writes robot.xml (design, kinematics, mesh, model, export), so a
     cached build is never reused after that code changed."""
