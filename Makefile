@@ -3,22 +3,34 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+LOCK := requirements.lock
+EXTRAS := train warp dev
+# The lock pins torch's CPU build (requirements-overrides.txt); where it is not on disk, pip takes it from PyTorch's index.
+TORCH_WHEELS := /opt/wheels
+TORCH_INDEX := $(if $(wildcard $(TORCH_WHEELS)/torch-*+cpu-*.whl),--find-links $(TORCH_WHEELS),--extra-index-url https://download.pytorch.org/whl/cpu)
+SHELL := /bin/bash
+comma := ,
+space := $(subst ,, )
 export MUJOCO_GL ?= osmesa
 export PYOPENGL_PLATFORM ?= osmesa
 
-.PHONY: help install system-deps demo test bench lint clean
+.PHONY: help install system-deps demo test test-latest lock bench lint clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*##' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
 
 $(BIN)/python:
+	@$(PY) -c 'import sys; sys.exit(0 if sys.version_info[:2] == (3, 11) else 1)' || \
+	  { echo "make: the lock ($(LOCK)) is for CPython 3.11 on x86_64 Linux; run with PY=python3.11"; exit 2; }
 	$(PY) -m venv $(VENV)
-	$(BIN)/pip install -q --upgrade pip
 
-# torch first, pinned to the CPU build on this machine's disk, so rsl-rl-lib does not pull a CUDA build.
-$(STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/pip install -q "torch==2.13.0" || $(BIN)/pip install -q "torch>=2.2,<=2.14.1" --index-url https://download.pytorch.org/whl/cpu
-	$(BIN)/pip install -q -e ".[train,warp,dev]"
+# Exactly the lock, hash-checked, nothing resolved here; then linkforge itself, editable, without touching the lock's
+# packages (no build isolation: setuptools comes from the lock too). torch is the CPU build: this machine keeps it in
+# /opt/wheels; elsewhere pip finds it on PyTorch's CPU index.
+$(STAMP): $(LOCK) pyproject.toml | $(BIN)/python
+	$(BIN)/pip install -q --require-hashes --no-deps $(TORCH_INDEX) -r $(LOCK)
+	$(BIN)/pip install -q --no-deps --no-build-isolation -e .
+	$(BIN)/pip check
 	touch $(STAMP)
 
 install: $(STAMP) system-deps  ## make .venv and install linkforge with the train, warp and dev extras
@@ -41,6 +53,27 @@ demo: install  ## build the paper's Bennett robot (alpha 30 deg) into build/
 test: install  ## run the whole test suite
 	$(BIN)/python -m pytest -q
 
+# Regenerate the lock from pyproject's ranges (newest versions they allow), hashes included. Then `make install`
+# and `make test`, and commit the lock with the change that needed it.
+lock: | $(BIN)/python  ## re-resolve requirements.lock from pyproject.toml's ranges (uv pip compile)
+	test -x $(BIN)/uv || $(BIN)/pip install -q "uv>=0.9,<1"
+	$(BIN)/uv pip compile pyproject.toml $(addprefix --extra ,$(EXTRAS)) --upgrade --generate-hashes \
+	  --python-version 3.11 --python-platform x86_64-manylinux_2_28 --override requirements-overrides.txt \
+	  $(TORCH_INDEX) --custom-compile-command "make lock" --output-file $(LOCK)
+
+# The newest versions pyproject's ranges allow, resolved by pip as `pip install linkforge[...]` would, in a venv of its
+# own (.venv-latest), then the whole suite: tells early when a new release breaks us. torch stays the CPU build, as
+# in the lock (the newest torch in range is a multi-GB CUDA build).
+test-latest: system-deps  ## the whole suite against the newest dependency versions pyproject allows
+	rm -rf .venv-latest
+	$(PY) -m venv .venv-latest
+	.venv-latest/bin/pip install -q "torch==2.13.0+cpu" $(TORCH_INDEX)
+	.venv-latest/bin/pip install -q --upgrade --upgrade-strategy eager -e ".[$(subst $(space),$(comma),$(EXTRAS))]"
+	.venv-latest/bin/pip freeze --exclude-editable > .venv-latest/versions.txt
+	@diff <(grep -E '^[A-Za-z0-9_.-]+==' $(LOCK) | sed 's/ .*//' | tr A-Z_ a-z- | sort) \
+	      <(tr A-Z_ a-z- < .venv-latest/versions.txt | sort) | grep -E '^[<>]' || echo "same versions as the lock"
+	.venv-latest/bin/python -m pytest -q
+
 bench: install  ## run every benchmark in benchmarks/
 	@for f in benchmarks/*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
 
@@ -48,4 +81,4 @@ lint: install  ## ruff
 	$(BIN)/ruff check linkforge tests benchmarks docs
 
 clean:  ## remove build outputs (keeps .venv)
-	rm -rf build .pytest_cache
+	rm -rf build .pytest_cache .venv-latest

@@ -134,8 +134,10 @@ def difference(solid: mf.Manifold, cuts) -> mf.Manifold:
 
 def to_trimesh(m: mf.Manifold) -> trimesh.Trimesh:
     mesh = m.to_mesh64()
-    v = np.asarray(mesh.vert_properties, dtype=float)[:, :3]
-    f = np.asarray(mesh.tri_verts, dtype=np.int64)
+    # Copies, not views: a view onto nanobind's buffer keeps the Mesh64 alive as long as the Trimesh, and objects
+    # still alive at interpreter exit make nanobind print a leak report.
+    v = np.array(mesh.vert_properties, dtype=float)[:, :3].copy()
+    f = np.array(mesh.tri_verts, dtype=np.int64)
     return trimesh.Trimesh(vertices=v, faces=f, process=False)
 
 

@@ -20,6 +20,25 @@ from linkforge.rl.runner import RunError, atomic_torch_save, atomic_write_text
 log = logging.getLogger(__name__)
 
 
+def deploy_module(actor) -> torch.nn.Module:
+    """The deterministic actor, observation normalizer included, as a plain module: obs (N, obs_dim) -> actions.
+
+    rsl_rl's public `as_jit()` gives it; TorchScript and ONNX are both made from this one module (rsl_rl's
+    `as_onnx()` changed its signature between 5.5.1 and 5.5.2, so it is not used).
+    """
+    return actor.as_jit().to("cpu").eval()
+
+
+def export_onnx(module: torch.nn.Module, obs_dim: int, target: Path) -> None:
+    """Write `module` as ONNX with torch's TorchScript-based exporter: input `obs`, output `actions`, batch dynamic."""
+    tmp = target.with_name(target.name + ".tmp")
+    with torch.no_grad():
+        torch.onnx.export(module, (torch.zeros(1, obs_dim),), str(tmp), export_params=True, opset_version=18,
+                          input_names=["obs"], output_names=["actions"],
+                          dynamic_axes={"obs": {0: "batch"}, "actions": {0: "batch"}}, dynamo=False)
+    tmp.replace(target)
+
+
 def export_policy(run, out=None, onnx: bool = False) -> list[Path]:
     kind, file, _ = _resolve(Path(run))
     if kind != "ckpt":
@@ -29,18 +48,15 @@ def export_policy(run, out=None, onnx: bool = False) -> list[Path]:
     out = Path(out) if out is not None else (Path(run) if Path(run).is_dir() else Path(run).parent) / "exported"
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    jit = torch.jit.script(actor.as_jit().to("cpu"))
+    module = deploy_module(actor)
+    jit = torch.jit.script(module)
     tmp = out / "policy.pt.tmp"
     jit.save(str(tmp))
     tmp.replace(out / "policy.pt")
     written.append(out / "policy.pt")
     if onnx:
-        m = actor.as_onnx(verbose=False).to("cpu")
-        m.eval()
         target = out / "policy.onnx"
-        torch.onnx.export(m, m.get_dummy_inputs(), str(target), export_params=True, opset_version=18,
-                          input_names=m.input_names, output_names=m.output_names,
-                          dynamic_axes={"obs": {0: "batch"}, "actions": {0: "batch"}}, dynamo=False)
+        export_onnx(module, int(d["obs_dim"]), target)
         written.append(target)
     from linkforge.rl.warmstart import WEIGHTS, weights_only
 

@@ -56,8 +56,14 @@ def test_train_checkpoint_resume_export(tmp_path, monkeypatch, robot_cache):
         jit_policy, cfg2 = load_policy(run / "exported")
         assert torch.allclose(jit_policy(obs), a, atol=1e-5)
         import onnx
+        from onnx.reference import ReferenceEvaluator
 
-        onnx.checker.check_model(str(run / "exported" / "policy.onnx"))
+        onnx_file = run / "exported" / "policy.onnx"
+        onnx.checker.check_model(str(onnx_file))
+        obs_np = obs["policy"].cpu().numpy().astype("float32")
+        (onnx_actions,) = ReferenceEvaluator(str(onnx_file)).run(None, {"obs": obs_np})
+        assert onnx_actions.shape == (2, 12)
+        assert torch.allclose(torch.from_numpy(onnx_actions), a.cpu(), atol=1e-5)
         assert cfg2["rewards"] == env_cfg["rewards"] and cfg2["env"]["limb"] == env_cfg["env"]["limb"]
     finally:
         env.close()
