@@ -1,8 +1,12 @@
 """URDF from the intermediate model, rendered from the xacro templates in `templates/`.
 
-    urdf/<robot>.urdf            the spanning tree (URDF has no loops); check_urdf, yourdfpy, PyBullet
+    urdf/<robot>.urdf            the spanning tree (URDF has no loops); check_urdf, yourdfpy, PyBullet;
+                                 plus what other consumers read: <transmission> per actuator and
+                                 <ros2_control> (ROS, Drake), two <drake:ball_constraint> per closure
     urdf/<robot>.closures.json   the cut joints (schema "linkforge.closures/1", docs/formats.md)
     urdf/<robot>.urdfplus.urdf   the same tree plus one URDF+ <loop> per closure
+    urdf/<robot>.isaac.urdf      the same tree plus Isaac Sim's <loop_joint>s (Drake rejects those,
+                                 so they cannot share the main file); only when the model has loops
     urdf/meshes/*.stl            meshes, referenced by paths relative to the URDF file
 
 The model's pose data is written to a YAML (JSON) document that `templates/robot.urdf.xacro`
@@ -20,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from linkforge.errors import LinkforgeError
+from linkforge.export.mjcf import CLOSURE_SPAN
 from linkforge.export.registry import register
 
 
@@ -36,6 +41,11 @@ SIDECAR_SCHEMA = "linkforge.closures/1"
 SITE_MASS = 1e-5  # kg, a frame link's mass (PyBullet gives links without <inertial> 1 kg)
 SITE_INERTIA = 1e-10  # kg m^2
 PASSIVE_VELOCITY = 100.0  # rad/s, URDF <limit velocity> of an undriven joint (informative)
+DRAKE_NS = "http://drake.mit.edu"
+ROS2_CONTROL_PLUGIN = "mock_components/GenericSystem"  # ros2_control's placeholder hardware
+# Isaac Sim's URDF importer turns only spherical <loop_joint>s into joints (others it skips with a
+# warning), so each closure is two spherical loop joints on the cut axis: together a revolute.
+ISAAC_LOOP_TYPE = "spherical"
 
 
 class URDFExportError(LinkforgeError):
@@ -144,8 +154,50 @@ def _joint(j, actuators: dict) -> dict:
     return d
 
 
-def tree_data(model, mesh_dir: str = "meshes") -> dict:
-    """The document templates/robot.urdf.xacro expands: links, joints and materials as strings."""
+def closure_points(c, span: float = CLOSURE_SPAN) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The closure's two pairs of coincident points (frames in body_a, body_b): its origin moved
+    -span/2 and +span/2 along the cut axis (the MJCF's connect sites, PyBullet's point pairs)."""
+    out = []
+    for s in (-0.5, 0.5):
+        Ta, Tb = c.frame_a.copy(), c.frame_b.copy()
+        Ta[:3, 3] = c.frame_a[:3, 3] + s * span * c.frame_a[:3, 2]
+        Tb[:3, 3] = c.frame_b[:3, 3] + s * span * c.frame_b[:3, 2]
+        out.append((Ta, Tb))
+    return out
+
+
+def _closure_data(model) -> tuple[list[dict], list[dict]]:
+    """(Drake ball constraints, Isaac loop joints): two of each per closure, on its axis."""
+    balls, loops = [], []
+    for c in model.closures:
+        for k, (Ta, Tb) in enumerate(closure_points(c)):
+            balls.append({"body_a": c.body_a, "body_b": c.body_b, "p_ap": fmt(Ta[:3, 3]), "p_bq": fmt(Tb[:3, 3])})
+            loops.append({"name": f"{c.name}_{k}", "type": ISAAC_LOOP_TYPE,
+                          "link1": {"link": c.body_a, **pose_strings(Ta)}, "link2": {"link": c.body_b, **pose_strings(Tb)}})
+    return balls, loops
+
+
+def _control_data(model) -> tuple[list[dict], dict]:
+    """(<transmission>s, the <ros2_control> system) for the model's actuators."""
+    trans, joints = [], []
+    for a in model.actuators:
+        j = model.joint(a.joint)
+        t = {"name": f"{a.name}_transmission", "joint": a.joint, "actuator": a.name, "reduction": f"{a.gear:.6g}",
+             "p": f"{a.kp:.6g}", "d": f"{a.kd:.6g}"}
+        if j.armature > 0:
+            t["rotor_inertia"] = f"{j.armature / a.gear ** 2:.6g}"
+        trans.append(t)
+        lim = a.ctrl_range if a.mode == "position" and a.ctrl_range is not None else j.limits
+        position = {} if lim is None else {"min": f"{lim[0]:.10g}", "max": f"{lim[1]:.10g}"}
+        v = a.velocity_limit
+        joints.append({"name": a.joint, "position": position, "velocity": {"min": f"{-v:.6g}", "max": f"{v:.6g}"},
+                       "initial": f"{model.home.get(a.joint, 0.0):.10g}"})
+    return trans, {"name": model.name, "plugin": ROS2_CONTROL_PLUGIN, "joints": joints}
+
+
+def tree_data(model, mesh_dir: str = "meshes", isaac: bool = False) -> dict:
+    """The document templates/robot.urdf.xacro expands: links, joints, materials, transmissions,
+    ros2_control and closures as strings; loop_joints only for the Isaac variant (isaac=True)."""
     materials: dict = {}
     links = []
     for b in model.bodies:
@@ -164,11 +216,15 @@ def tree_data(model, mesh_dir: str = "meshes") -> dict:
         joints.append({"name": f"{s.name}_fixed", "type": "fixed", "parent": s.body, "child": s.name,
                        **pose_strings(s.pose)})
     mats = [{"name": n, "rgba": fmt(rgba)} for rgba, n in materials.items()]
-    return {"links": links, "joints": joints, "materials": mats}
+    trans, ros2 = _control_data(model)
+    balls, loops = _closure_data(model)
+    return {"links": links, "joints": joints, "materials": mats, "transmissions": trans, "ros2_control": ros2,
+            "ball_constraints": balls, "loop_joints": loops if isaac else []}
 
 
-def render(model, mesh_dir: str = "meshes", templates: Path = TEMPLATES) -> str:
-    """The URDF text of the model's tree, expanded from the xacro templates."""
+def render(model, mesh_dir: str = "meshes", templates: Path = TEMPLATES, isaac: bool = False) -> str:
+    """The URDF text of the model's tree, expanded from the xacro templates (isaac=True: with
+    Isaac Sim's <loop_joint>s)."""
     import xacro
 
     top = Path(templates) / "robot.urdf.xacro"
@@ -177,7 +233,7 @@ def render(model, mesh_dir: str = "meshes", templates: Path = TEMPLATES) -> str:
                               "from its source tree (pip install -e .)")
     with tempfile.TemporaryDirectory(prefix="linkforge-urdf-") as tmp:
         data = Path(tmp) / "tree.yaml"
-        data.write_text(json.dumps(tree_data(model, mesh_dir)))  # JSON is YAML
+        data.write_text(json.dumps(tree_data(model, mesh_dir, isaac)))  # JSON is YAML
         try:
             doc = xacro.process_file(str(top), mappings={"name": model.name, "model": str(data)})
         except Exception as exc:  # xacro raises XacroException and plain Python errors alike
@@ -237,11 +293,16 @@ def closure_doc(model, urdf_name: str) -> dict:
 
 
 def urdfplus(urdf_text: str, model) -> bytes:
-    """The URDF with one URDF+ <loop name type> per closure: <predecessor link>, <successor link>,
-    each with the closure frame as <origin> in that link, and <axis> in the closure frame."""
+    """The URDF tree with one URDF+ <loop name type> per closure: <predecessor link>, <successor
+    link>, each with the closure frame as <origin> in that link, and <axis> in the closure frame.
+    The transmissions, ros2_control and drake: elements of the main URDF are left out."""
     from lxml import etree
 
     root = etree.fromstring(urdf_text.encode())
+    for el in list(root):  # URDF+ is the tree plus <loop>s: drop the other consumers' additions
+        if isinstance(el.tag, str) and (el.tag in ("transmission", "ros2_control") or el.tag.startswith(f"{{{DRAKE_NS}}}")):
+            root.remove(el)
+    etree.cleanup_namespaces(root)
     for c in model.closures:
         loop = etree.SubElement(root, "loop", name=c.name, type=c.type)
         for tag, link, F in (("predecessor", c.body_a, c.frame_a), ("successor", c.body_b, c.frame_b)):
@@ -254,7 +315,8 @@ def urdfplus(urdf_text: str, model) -> bytes:
 
 # ---- files -----------------------------------------------------------------------------------
 def write_urdf(model, out: Path) -> list[Path]:
-    """Write <robot>.urdf, <robot>.urdfplus.urdf, <robot>.closures.json and meshes/ into `out`."""
+    """Write <robot>.urdf, <robot>.urdfplus.urdf, <robot>.closures.json, meshes/ and, when the
+    model has loops, <robot>.isaac.urdf into `out`."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -270,7 +332,12 @@ def write_urdf(model, out: Path) -> list[Path]:
     plus.write_bytes(urdfplus(text, model))
     side = out / f"{model.name}.closures.json"
     side.write_text(json.dumps(closure_doc(model, main.name), indent=2) + "\n")
-    return written + [main, plus, side]
+    written += [main, plus, side]
+    if model.closures:
+        isaac = out / f"{model.name}.isaac.urdf"
+        isaac.write_text(render(model, "meshes", isaac=True))
+        written.append(isaac)
+    return written
 
 
 def find_urdf(directory: Path) -> tuple[Path, dict]:
