@@ -68,6 +68,21 @@ def pybullet_load(urdf_dir: Path, closures: int, movable: int) -> None:
         p.disconnect(physicsClientId=client)
 
 
+def drake_load(path: Path, constraints: int, actuators: int) -> None:
+    """pydrake parses the URDF strictly (its warnings are errors) and finalizes the plant with one
+    ball constraint per closure point pair and one actuator per <transmission>."""
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    plant = MultibodyPlant(time_step=0.005)
+    parser = Parser(plant)
+    parser.SetStrictParsing()
+    parser.AddModels(str(path))
+    plant.Finalize()
+    assert plant.num_constraints() == constraints, (path.name, plant.num_constraints(), constraints)
+    assert plant.num_actuators() == actuators, (path.name, plant.num_actuators(), actuators)
+
+
 def urdf(build_dir: Path, limb: str, sub: str = "urdf", variant: str = "closed") -> None:
     d = Path(build_dir) / sub
     side = json.loads(next(d.glob("*.closures.json")).read_text())
@@ -89,6 +104,12 @@ def urdf(build_dir: Path, limb: str, sub: str = "urdf", variant: str = "closed")
             assert lp.find(tag).get("link") and lp.find(tag).find("origin") is not None
         assert np.allclose([float(v) for v in lp.find("axis").get("xyz").split()], [0, 0, 1])
     pybullet_load(d, closures, movable)
+    drake_load(main, 2 * closures, len(side["actuators"]))
+    isaac = main.with_suffix(".isaac.urdf")  # the tree plus Isaac Sim's <loop_joint>s, when it has loops
+    assert isaac.is_file() == (closures > 0)
+    if closures:
+        check_urdf(isaac)
+        yourdfpy_load(isaac, movable)
 
 
 def open_chain_urdf(build_dir: Path, limb: str) -> None:
