@@ -10,7 +10,7 @@ import click
 @click.command()
 @click.argument("build_dir", type=click.Path(path_type=Path, exists=True, file_okay=False))
 @click.option("--sim", "sims", multiple=True,
-              help="Only these checkers (repeatable): mujoco, open-chain, pybullet, usd. Default: all.")
+              help="Only these checkers (repeatable): mujoco, open-chain, pybullet, usd, drake. Default: all.")
 @click.option("--json", "as_json", is_flag=True, help="Print exactly one JSON document.")
 def check(build_dir, sims, as_json):
     """Load a build's models in every available simulator, drive the motors over their range and
