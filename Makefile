@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LOCK := requirements.lock
-EXTRAS := train warp dev
+EXTRAS := train warp drake dev
 # The lock pins torch's CPU build (requirements-overrides.txt); where it is not on disk, pip takes it from PyTorch's index.
 TORCH_WHEELS := /opt/wheels
 TORCH_INDEX := $(if $(wildcard $(TORCH_WHEELS)/torch-*+cpu-*.whl),--find-links $(TORCH_WHEELS),--extra-index-url https://download.pytorch.org/whl/cpu)
@@ -33,7 +33,7 @@ $(STAMP): $(LOCK) pyproject.toml | $(BIN)/python
 	$(BIN)/pip check
 	touch $(STAMP)
 
-install: $(STAMP) system-deps  ## make .venv and install linkforge with the train, warp and dev extras
+install: $(STAMP) system-deps  ## make .venv and install linkforge with the train, warp, drake and dev extras (the lock)
 
 # check_urdf (liburdfdom-tools), OSMesa for offscreen MuJoCo rendering, ffmpeg for videos.
 system-deps:  ## Debian packages the tests use (check_urdf, OSMesa, ffmpeg); skipped when present
@@ -58,7 +58,7 @@ test: install  ## run the whole test suite
 lock: | $(BIN)/python  ## re-resolve requirements.lock from pyproject.toml's ranges (uv pip compile)
 	test -x $(BIN)/uv || $(BIN)/pip install -q "uv>=0.9,<1"
 	$(BIN)/uv pip compile pyproject.toml $(addprefix --extra ,$(EXTRAS)) --upgrade --generate-hashes \
-	  --python-version 3.11 --python-platform x86_64-manylinux_2_28 --override requirements-overrides.txt \
+	  --python-version 3.11 --python-platform x86_64-manylinux_2_36 --override requirements-overrides.txt \
 	  $(TORCH_INDEX) --custom-compile-command "make lock" --output-file $(LOCK)
 
 # The newest versions pyproject's ranges allow, resolved by pip as `pip install linkforge[...]` would, in a venv of its
