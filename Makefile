@@ -62,16 +62,20 @@ lock: | $(BIN)/python  ## re-resolve requirements.lock from pyproject.toml's ran
 	  $(TORCH_INDEX) --custom-compile-command "make lock" --output-file $(LOCK)
 
 # The newest versions pyproject's ranges allow, resolved by pip as `pip install linkforge[...]` would, in a venv of its
-# own (.venv-latest), then the whole suite: tells early when a new release breaks us. torch stays the CPU build, as
-# in the lock (the newest torch in range is a multi-GB CUDA build).
+# own (.venv-latest), then the whole suite: tells early when a new release breaks us. torch is held at the lock's CPU
+# build (the newest torch in range is a multi-GB CUDA build); `make test-latest LATEST_TORCH=` lifts that too.
+LATEST_TORCH ?= torch==2.13.0+cpu
 test-latest: system-deps  ## the whole suite against the newest dependency versions pyproject allows
 	rm -rf .venv-latest
 	$(PY) -m venv .venv-latest
-	.venv-latest/bin/pip install -q "torch==2.13.0+cpu" $(TORCH_INDEX)
-	.venv-latest/bin/pip install -q --upgrade --upgrade-strategy eager -e ".[$(subst $(space),$(comma),$(EXTRAS))]"
-	.venv-latest/bin/pip freeze --exclude-editable > .venv-latest/versions.txt
-	@diff <(grep -E '^[A-Za-z0-9_.-]+==' $(LOCK) | sed 's/ .*//' | tr A-Z_ a-z- | sort) \
-	      <(tr A-Z_ a-z- < .venv-latest/versions.txt | sort) | grep -E '^[<>]' || echo "same versions as the lock"
+	echo "$(LATEST_TORCH)" > .venv-latest/constraints.txt
+	.venv-latest/bin/pip install -q --upgrade --upgrade-strategy eager $(TORCH_INDEX) -c .venv-latest/constraints.txt \
+	  -e ".[$(subst $(space),$(comma),$(EXTRAS))]"
+	.venv-latest/bin/pip freeze --all --exclude-editable | grep -v '^pip==' > .venv-latest/versions.txt
+	@echo "versions that differ from $(LOCK) (< lock, > latest):"
+	@norm='{ n = tolower($$1); gsub(/[_.]/, "-", n); print n "==" $$2 }'; \
+	diff <(grep -E '^[A-Za-z0-9_.-]+==' $(LOCK) | sed 's/ .*//' | awk -F'==' "$$norm" | sort) \
+	     <(awk -F'==' "$$norm" .venv-latest/versions.txt | sort) | grep -E '^[<>]' || echo "  none"
 	.venv-latest/bin/python -m pytest -q
 
 bench: install  ## run every benchmark in benchmarks/
