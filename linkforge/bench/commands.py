@@ -38,7 +38,9 @@ def bench():
               help="A limb's policy (run directory or checkpoint); repeatable. Default: examples/policies/LIMB.")
 @click.option("--robots", type=int, default=30, show_default=True, help="Robots per limb and direction.")
 @click.option("--direction", type=click.Choice(["forward", "sideways", "both"]), default="both", show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the simulation and the rough surface.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the simulation (observation noise).")
+@click.option("--course-seed", type=int, default=None,
+              help="Seed of the course's rough surface. Default: the committed course's (linkforge.terrain.course.COURSE_SEED).")
 @click.option("--time-limit", type=float, default=60.0, show_default=True,
               help="Seconds a robot has to finish the 24 m course.")
 @click.option("--stall-time", type=float, default=20.0, show_default=True,
@@ -48,7 +50,8 @@ def bench():
 @click.option("--out", type=click.Path(path_type=Path), default=Path("bench/traverse"), show_default=True,
               help="Output directory (written atomically).")
 @click.option("--force", is_flag=True, help="Replace an existing output directory.")
-def traverse(limbs, policies, robots, direction, seed, time_limit, stall_time, command_speed, device, out, force):
+def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, stall_time, command_speed, device, out,
+             force):
     """The paper's traverse course: flat, flat, slope, rough slope (4 x 6 m), commanded 1 m/s.
 
     Writes results.json, results.csv, trajectories.png, speed.png, cot.png and report.md.
@@ -57,11 +60,13 @@ def traverse(limbs, policies, robots, direction, seed, time_limit, stall_time, c
     Example:
       linkforge bench traverse --limbs bennett,planar --robots 10 --direction forward --out bench/t
       linkforge bench traverse --policy bennett=runs/bennett --limbs bennett --out bench/b --force
+      linkforge bench traverse --course-seed 1 --out bench/seed1     # the same course, another rough surface
     """
     from linkforge.bench.traverse import parse_directions, parse_limbs, parse_policy_args, run_traverse
 
     res = run_traverse(limbs=parse_limbs(limbs), policies=parse_policy_args(policies), robots=robots,
-                       directions=parse_directions(direction), seed=seed, out=out, time_limit=time_limit,
+                       directions=parse_directions(direction), seed=seed, course_seed=course_seed, out=out,
+                       time_limit=time_limit,
                        command_speed=command_speed, force=force, device=device, command_line=_command_line(),
                        progress=_say, stall_time=stall_time)
     _summary(res, out)
@@ -137,7 +142,7 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
 
 @click.command()
 @click.option("--preset", type=click.Choice(["cpu", "gpu"]), default="cpu", show_default=True,
-              help="cpu: small budget on the traverse terrain types; gpu: the paper's terrain mixture, 2048 robots.")
+              help="cpu: small budget on the course-types curriculum; gpu: the paper's rough curriculum, 2048 robots.")
 @click.option("--config", "config_path", type=click.Path(path_type=Path, dir_okay=False), default=None,
               help="A study TOML merged over the preset.")
 @click.option("--limbs", default=None, help="Comma-separated limbs (default: the config's).")

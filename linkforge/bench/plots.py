@@ -85,7 +85,7 @@ def plot_trajectories(results: dict, path: Path) -> Path:
 
 
 def _profile(course: dict, x: np.ndarray) -> np.ndarray:
-    from linkforge.bench.course import Block, CourseSpec
+    from linkforge.terrain.course import Block, CourseSpec
 
     spec = CourseSpec(blocks=tuple(Block(**b) for b in course["blocks"]))
     return spec.profile(x)

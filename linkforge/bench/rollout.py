@@ -124,11 +124,10 @@ def run_course(policy_path: Path, *, limb: str, spec, direction: str, robots: in
     along the course in the last `stall_time` seconds is stuck (it cannot finish in the time limit
     at any useful speed) and stops counting; it is a failure like a timeout.
     """
-    from linkforge.bench.course import build_course, to_terrain
     from linkforge.bench.records import course_frame
+    from linkforge.terrain import build
 
-    course = build_course(spec)
-    terrain = to_terrain(course, direction)
+    terrain = build("course", spec=spec, direction=direction)
     command = (command_speed, 0.0, 0.0) if direction == "forward" else (0.0, command_speed, 0.0)
     state = {"step": 0, "best": np.zeros(robots), "since": np.zeros(robots, dtype=int)}
 

@@ -8,10 +8,13 @@ Stages, each skipped when up to date (linkforge.bench.stages):
   wheel           (when enabled) build + train the wheel-leg robot, then the wheel benchmark
   report          report.md: the traverse report, the wheel table, and how the study was run
 
-Presets: `cpu` trains on the traverse course's terrain types (flat, smooth and rough slopes) with a
-budget that fits a 2-core machine; `gpu` is the paper's scale: its full legged_gym terrain mixture
-(smooth slope, rough slope, stairs up, stairs down, discrete; 0.1/0.1/0.35/0.25/0.2, 10 levels x 20
-columns) with 2048 robots on MuJoCo Warp. A TOML file (same keys as PRESETS) is merged over the preset.
+Presets: `cpu` trains on the `course-types` curriculum (flat, smooth and rough slopes only, legged_gym's
+grid: 5 levels x 20 columns of 8 m tiles) with a budget that fits a 2-core machine; `gpu` is the paper's
+scale: legged_gym's `rough` curriculum (smooth slope, rough slope, stairs up, stairs down, discrete;
+0.1/0.1/0.35/0.25/0.2, 10 levels x 20 columns) with 2048 robots on MuJoCo Warp. Both are training
+terrains of linkforge.terrain's registry, held out from the benchmark course, whose rough surface
+has its own seed (`traverse.course_seed`, default the committed COURSE_SEED). A TOML file (same keys
+as PRESETS) is merged over the preset.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ import tomllib
 from linkforge.bench.errors import BenchError
 from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
 from linkforge.export.writer import write_atomic
+from linkforge.terrain.course import COURSE_SEED
 
 log = logging.getLogger(__name__)
 
@@ -36,7 +40,7 @@ PRESETS: dict = {
         "limbs": ["bennett", "planar", "spherical"],
         "seed": 0,
         "train": {
-            "terrain": "traverse",
+            "terrain": "course-types",  # held out from the course: linkforge.terrain.grid
             "model": "closed",
             "envs": 512,  # the rl package's per-limb configs (sized for 2 cores)
             "iterations": 300,
@@ -49,7 +53,7 @@ PRESETS: dict = {
             "limb": {},  # per-limb overrides, e.g. {"planar": {"rewards": {...}}}
         },
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
-                     "stall_time": 20.0},
+                     "stall_time": 20.0, "course_seed": COURSE_SEED},
         "wheel": {"enabled": False, "terrain": "rough", "iterations": 300, "robots": 10, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -69,7 +73,7 @@ PRESETS: dict = {
             "limb": {},
         },
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
-                     "stall_time": 20.0},
+                     "stall_time": 20.0, "course_seed": COURSE_SEED},
         "wheel": {"enabled": True, "terrain": "rough", "iterations": 1500, "robots": 30, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -142,8 +146,16 @@ def _validate(cfg: dict) -> None:
         if src is not None and not src.exists():
             raise BenchError(f"train init_from = {str(src)!r} does not exist for {limb}: give a policy folder or run, "
                              f"\"shipped\", or \"\" to train from scratch")
-    if t["terrain"] not in ("flat", "rough", "traverse"):
-        raise BenchError(f"train terrain = {t['terrain']!r} is unknown: choose flat, rough or traverse")
+    from linkforge.terrain import TerrainError, require_training
+
+    for where, name in (("train terrain", t["terrain"]), ("wheel terrain", cfg["wheel"]["terrain"])):
+        try:
+            require_training(name)
+        except TerrainError as exc:
+            raise BenchError(f"{where}: {exc}") from exc
+    cs = cfg["traverse"].get("course_seed", COURSE_SEED)
+    if not (isinstance(cs, int) and cs >= 0):
+        raise BenchError(f"traverse course_seed = {cs!r} is invalid: it must be an integer >= 0")
 
 
 # --------------------------------------------------------------------------------------- stages
@@ -240,7 +252,8 @@ def _traverse_stage(root: Path, cfg: dict) -> Stage:
         run_traverse(limbs=list(cfg["limbs"]), policies={k: root / v for k, v in pols.items()},
                      robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
                      out=root / "traverse", time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
-                     stall_time=float(tv.get("stall_time", 20.0)), force=True,
+                     stall_time=float(tv.get("stall_time", 20.0)), course_seed=int(tv.get("course_seed", COURSE_SEED)),
+                     force=True,
                      command_line=cfg.get("_command_line", "linkforge study"),
                      cache_dir=root / "cache")
 
@@ -307,12 +320,15 @@ def render_study(root: Path, cfg: dict) -> str:
     """The study's report: how it was run, then the traverse (and wheel) reports, links fixed up."""
     import re
 
+    from linkforge.terrain import get as get_terrain
+
     t = cfg["train"]
     walls = _stamp_walls(root)
     lines = ["# linkforge study", "",
              f"Preset `{cfg['preset']}`, limbs {', '.join(cfg['limbs'])}, seed {cfg['seed']}. Training: "
              f"{t['iterations']} PPO iterations x {t['envs']} robots x 24 steps per limb on terrain "
-             f"`{t['terrain']}` ({t['backend']} on {t['device']}, model `{t['model']}`), "
+             f"`{t['terrain']}` ({get_terrain(t['terrain']).summary}; {t['backend']} on {t['device']}, "
+             f"model `{t['model']}`), "
              + (f"starting from the policies `{t['init_from']}`"
                 + (" (examples/policies/<limb>, trained on flat ground)" if t["init_from"] == "shipped" else "")
                 if t.get("init_from") else "from scratch") + ".", "",

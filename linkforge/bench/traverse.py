@@ -14,9 +14,9 @@ from collections.abc import Callable
 from dataclasses import asdict
 from pathlib import Path
 
-from linkforge.bench.course import CourseSpec
 from linkforge.bench.errors import BenchError
 from linkforge.bench.records import CSV_FIELDS, DIRECTIONS, csv_rows, measure_run
+from linkforge.terrain.course import COURSE_SEED, CourseSpec, build_course, heights_sha256
 
 log = logging.getLogger(__name__)
 
@@ -88,6 +88,7 @@ def resolve_policies(limbs: list[str], given: dict[str, Path]) -> dict[str, Path
 
 
 def course_doc(spec: CourseSpec) -> dict:
+    """The course as the records give it: its blocks, its noise seed and its height map's sha256."""
     return {
         "blocks": [asdict(b) for b in spec.blocks],
         "block_names": spec.block_names,
@@ -99,6 +100,7 @@ def course_doc(spec: CourseSpec) -> dict:
         "horizontal_scale": spec.horizontal_scale,
         "noise": spec.noise,
         "seed": spec.seed,
+        "heights_sha256": heights_sha256(build_course(spec)),
     }
 
 
@@ -125,6 +127,7 @@ def run_traverse(
     directions=("forward", "sideways"),
     seed: int = 0,
     out: Path = Path("bench/traverse"),
+    course_seed: int | None = None,
     time_limit: float = 60.0,
     command_speed: float = 1.0,
     spec: CourseSpec | None = None,
@@ -135,7 +138,11 @@ def run_traverse(
     cache_dir: Path | None = None,
     stall_time: float = 20.0,
 ) -> dict:
-    """Run the benchmark and write its outputs into `out`; returns the results document."""
+    """Run the benchmark and write its outputs into `out`; returns the results document.
+
+    seed: the simulation's (observation noise); course_seed: the course's rough surface (default
+    COURSE_SEED, the committed course; a `spec` carries its own and then course_seed must be None or agree).
+    """
     from linkforge.bench.rollout import run_course
     from linkforge.export.writer import atomic_output_dir
 
@@ -155,7 +162,11 @@ def run_traverse(
     out = Path(out)
     if out.exists() and not force:
         raise BenchError(f"out = {str(out)!r} already exists: pass --force to replace it")
-    spec = spec or CourseSpec(seed=seed)
+    if course_seed is not None and not (isinstance(course_seed, int) and course_seed >= 0):
+        raise BenchError(f"course-seed = {course_seed!r} is invalid: it must be an integer >= 0")
+    if spec is not None and course_seed is not None and spec.seed != course_seed:
+        raise BenchError(f"course-seed = {course_seed} differs from the given course spec's seed {spec.seed}")
+    spec = spec or CourseSpec(seed=COURSE_SEED if course_seed is None else course_seed)
     t0 = time.time()
     runs = {}
     for limb in limbs:
@@ -179,6 +190,7 @@ def run_traverse(
     results = {
         "course": course_doc(spec),
         "meta": {"command_speed": command_speed, "robots": robots, "time_limit": time_limit, "seed": seed,
+                 "course_seed": spec.seed,
                  "stall_time": stall_time, "directions": list(directions), "limbs": limbs, "command": command_line or "run_traverse()",
                  "linkforge_version": __version__, "wall_time_s": time.time() - t0,
                  "machine": f"{platform.machine()} {platform.system()}, {_cpus()} CPU cores, device {device}"},
@@ -194,10 +206,3 @@ def _cpus() -> int:
 
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
-
-def traverse_terrain(**kw):
-    """The RL env's training terrain `traverse`: a curriculum over the course's terrain types
-    (see linkforge.bench.course.training_terrain)."""
-    from linkforge.bench.course import training_terrain
-
-    return training_terrain(**kw)

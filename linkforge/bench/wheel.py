@@ -2,11 +2,10 @@
 backward, left and right (paper, Results, "Learning Wheel-Legged Overconstrained Locomotion": good on
 flat, discrete, rough slope, slope and stairs down; it cannot go up stairs).
 
-Each terrain is one legged_gym tile (8 m, the RL package's generators) inside a flat border, the
-robots start on its central platform and are commanded outward. Slopes and stairs-up are pits the
-robot climbs out of; stairs-down is a pyramid it descends. A trial succeeds when the robot was not
-terminated (fall, body contact) and covered at least `success_fraction` of the commanded distance
-along the command. Speed is the distance along the command over the trial's time.
+Each terrain is one legged_gym tile (8 m) inside a flat border, the registry's "wheel-tile"
+(linkforge.terrain.wheel); the robots start on its central platform and are commanded outward.
+A trial succeeds when the robot was not terminated (fall, body contact) and covered at least
+`success_fraction` of the commanded distance along the command. Speed is the distance along the command over the trial's time.
 """
 
 from __future__ import annotations
@@ -22,10 +21,12 @@ import numpy as np
 
 from linkforge.bench.aggregate import mean_ci, nan_to_none
 from linkforge.bench.errors import BenchError
+from linkforge.terrain import build as build_terrain
+from linkforge.terrain.wheel import WHEEL_TILES
 
 log = logging.getLogger(__name__)
 
-TERRAINS = ("flat", "discrete", "rough_slope", "slope", "stairs_down", "stairs_up")
+TERRAINS = WHEEL_TILES
 COMMANDS = {"forward": (1.0, 0.0), "backward": (-1.0, 0.0), "left": (0.0, 1.0), "right": (0.0, -1.0)}
 # The paper: fine on every terrain but stairs up.
 PAPER_OK = {"flat": True, "discrete": True, "rough_slope": True, "slope": True, "stairs_down": True,
@@ -40,53 +41,6 @@ def _parse(text, allowed, what):
         if t not in allowed:
             raise BenchError(f"{what[:-1]} = {t!r} is unknown: choose from {', '.join(allowed)}")
     return items
-
-
-def wheel_terrain(kind: str, difficulty: float = 0.4, tile: float = 8.0, border: float = 4.0,
-                  horizontal_scale: float = 0.1, seed: int = 0):
-    """One test tile of `kind` centred on the world origin, as the RL env's Terrain."""
-    from linkforge.rl.terrain import (
-        DEFAULT_TILE_PARAMS,
-        Terrain,
-        discrete_obstacles,
-        pyramid_slope,
-        pyramid_stairs,
-        random_uniform,
-    )
-
-    if kind not in TERRAINS:
-        raise BenchError(f"terrain = {kind!r} is unknown: choose from {', '.join(TERRAINS)}")
-    if not (0.0 <= difficulty <= 1.0):
-        raise BenchError(f"difficulty = {difficulty!r} is invalid: it must lie in [0, 1]")
-    p = DEFAULT_TILE_PARAMS
-    hs = horizontal_scale
-    n = int(round(tile / hs))
-    rng = np.random.default_rng(seed)
-    slope = p["slope"] * difficulty
-    step_h = p["step_height"][0] + p["step_height"][1] * difficulty
-    if kind == "flat":
-        t = np.zeros((n, n))
-    elif kind in ("slope", "rough_slope"):
-        t = pyramid_slope(n, hs, -slope, p["platform"])  # a pit: walking outward climbs
-        if kind == "rough_slope":
-            t = t + random_uniform(n, hs, rng, -p["rough_noise"], p["rough_noise"], p["vertical_scale"])
-    elif kind == "stairs_up":
-        t = pyramid_stairs(n, hs, p["step_width"], -step_h, p["platform"])
-    elif kind == "stairs_down":
-        t = pyramid_stairs(n, hs, p["step_width"], step_h, p["platform"])
-    else:
-        hmax = p["discrete_height"][0] + p["discrete_height"][1] * difficulty
-        t = discrete_obstacles(n, hs, rng, hmax, p["discrete_size"][0], p["discrete_size"][1],
-                               p["discrete_rects"], p["platform"])
-    b = int(round(border / hs))
-    # the border continues the tile's outer edge height so that leaving the tile is no cliff
-    h = np.pad(t, b, mode="edge")
-    h = np.round(h / p["vertical_scale"]) * p["vertical_scale"]
-    origin = (-(b + n / 2) * hs, -(b + n / 2) * hs)
-    ter = Terrain(heights=h, horizontal_scale=hs, origin=origin, spawn=np.zeros((1, 1, 3)), tile_size=tile,
-                  tile_types=(kind,), name=f"wheel_{kind}")
-    ter.spawn[0, 0, 2] = float(ter.height_at(np.array(0.0), np.array(0.0)))
-    return ter
 
 
 def measure_trial(pos: np.ndarray, terminated: np.ndarray, dt: float, direction_xy, commanded: float,
@@ -131,7 +85,7 @@ def run_wheel(policy=None, terrains=TERRAINS, commands=tuple(COMMANDS), robots: 
     t0 = time.time()
     cells, robots_out = {}, {}
     for ter in terrains:
-        terrain = wheel_terrain(ter, difficulty, seed=seed)
+        terrain = build_terrain("wheel-tile", kind=ter, difficulty=difficulty, seed=seed)
         for cmd in commands:
             u = COMMANDS[cmd]
             c = (command_speed * u[0], command_speed * u[1], 0.0)

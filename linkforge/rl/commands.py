@@ -52,7 +52,7 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
     Example:
       linkforge train --limb bennett --terrain flat --envs 512 --iterations 300 --out runs/bennett_flat
       linkforge train --out runs/bennett_flat --resume
-      linkforge train --limb bennett --terrain traverse --init-from examples/policies/bennett --out runs/b_trav
+      linkforge train --limb bennett --terrain course-types --init-from examples/policies/bennett --out runs/b_ct
     """
     from rich.console import Console
     from rich.live import Live

@@ -12,10 +12,12 @@ from pathlib import Path
 import tomllib
 
 from linkforge.errors import LinkforgeError
+from linkforge.terrain import TerrainError, require_training
+from linkforge.terrain import names as terrain_names
 
 LIMBS = ("bennett", "planar", "spherical", "bennett-wheel")
 MODELS = ("closed", "open-chain")
-TERRAINS = ("flat", "rough", "traverse")
+TERRAINS = terrain_names("train")  # linkforge.terrain's registry: flat, rough, course-types
 BACKENDS = ("mujoco", "warp")
 CONFIG_DIR = Path(__file__).parent / "configs"
 
@@ -65,7 +67,7 @@ DEFAULTS: dict = {
         "columns": 20,
         "tile_size": 8.0,
         "horizontal_scale": 0.1,
-        "proportions": [0.1, 0.1, 0.35, 0.25, 0.2],
+        "proportions": [],  # weights of the terrain's tile types; empty: its own (rough: 0.1/0.1/0.35/0.25/0.2)
         "border": 4.0,
         "difficulty_scale": 1.0,
         "curriculum": True,
@@ -214,8 +216,11 @@ def validate(cfg: dict) -> None:
                           "(use --device cpu, or --backend warp --device cuda)")
     if not isinstance(e["num_envs"], int) or e["num_envs"] < 1:
         raise ConfigError(f"envs = {e['num_envs']!r} is invalid: must be an integer >= 1")
-    if cfg["terrain"]["kind"] not in TERRAINS and cfg["terrain"]["kind"] != "custom":
-        raise ConfigError(f"terrain = {cfg['terrain']['kind']!r} is unknown: choose one of {', '.join(TERRAINS)}")
+    if cfg["terrain"]["kind"] != "custom":  # custom: a Terrain handed to the env
+        try:
+            require_training(cfg["terrain"]["kind"])
+        except TerrainError as exc:
+            raise ConfigError(str(exc)) from exc
     s = cfg["sim"]
     if not s["dt"] > 0 or int(s["decimation"]) < 1 or int(s["substeps"]) < 1:
         raise ConfigError(f"sim dt = {s['dt']!r}, decimation = {s['decimation']!r}, substeps = {s['substeps']!r} "

@@ -23,8 +23,9 @@ from tensordict import TensorDict
 from linkforge.rl import rewards as R
 from linkforge.rl.config import ConfigError, load_config
 from linkforge.rl.scene import LEGS, load_scene, robot_xml_path, variants
-from linkforge.rl.terrain import Terrain, flat_terrain, generate, update_levels
 from linkforge.rl.velocity import VelocityCommands
+from linkforge.terrain import Terrain, training_terrain
+from linkforge.terrain.grid import update_levels
 
 try:  # rsl_rl is the `train` extra; the env itself only needs torch
     from rsl_rl.env import VecEnv as _VecEnvBase
@@ -50,20 +51,14 @@ def yaw_of(q: torch.Tensor) -> torch.Tensor:
 
 
 def terrain_from_cfg(tc: dict) -> Terrain:
-    kind = tc["kind"]
-    if kind == "flat":
-        return flat_terrain()
-    if kind == "rough":
-        return generate(levels=tc["levels"], columns=tc["columns"], tile_size=tc["tile_size"],
-                        horizontal_scale=tc["horizontal_scale"], proportions=tc["proportions"],
-                        border=tc["border"], seed=tc["seed"], difficulty_scale=tc["difficulty_scale"])
-    if kind == "traverse":
-        try:
-            from linkforge.bench.course import build_course, to_terrain
-        except ImportError as exc:
-            raise ConfigError(f"terrain = 'traverse' needs linkforge.bench.course ({exc})") from exc
-        return to_terrain(build_course())
-    raise ConfigError(f"terrain = {kind!r} is unknown: choose one of flat, rough, traverse")
+    """The training terrain the config's `terrain` section names (linkforge.terrain's registry):
+    flat, rough or course-types; a benchmark terrain or an unknown name is a ConfigError."""
+    from linkforge.terrain import TerrainError
+
+    try:
+        return training_terrain(tc)
+    except TerrainError as exc:
+        raise ConfigError(str(exc)) from exc
 
 
 class LinkforgeEnv(_VecEnvBase):
@@ -80,7 +75,7 @@ class LinkforgeEnv(_VecEnvBase):
         self.np_rng = np.random.default_rng(int(e["seed"]))
         self.terrain = terrain if terrain is not None else terrain_from_cfg(cfg["terrain"])
         if terrain is not None:
-            cfg["terrain"]["kind"] = "custom" if cfg["terrain"]["kind"] != "traverse" else "traverse"
+            cfg["terrain"]["kind"] = "custom"
 
         from linkforge.design.hardware import MOTORS
         from linkforge.design.presets import for_limb

@@ -109,9 +109,9 @@ def eval_config(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), terra
 
 def make_eval_env(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), terrain=None, visual: bool = False,
                   episode_s: float = 1e6, cache_dir=None):
-    """An env for a trained policy. `terrain` may be a name (flat, rough, traverse) or a Terrain."""
+    """An env for a trained policy. `terrain` may be a training terrain's name (flat, rough, course-types) or a Terrain."""
     from linkforge.rl.env import LinkforgeEnv
-    from linkforge.rl.terrain import Terrain
+    from linkforge.terrain import Terrain
 
     custom = terrain if isinstance(terrain, Terrain) else None
     cfg = eval_config(env_cfg, num_envs, command, None if custom is not None else terrain, episode_s)

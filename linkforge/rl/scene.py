@@ -21,7 +21,7 @@ import mujoco
 import numpy as np
 
 from linkforge.errors import LinkforgeError
-from linkforge.rl.terrain import Terrain
+from linkforge.terrain import Terrain
 
 log = logging.getLogger(__name__)
 

@@ -1,9 +1,11 @@
 """Hand-made rollouts (straight walks with known speed and power) for the measuring code."""
 
+import zlib
+
 import numpy as np
 
-from linkforge.bench.course import CourseSpec
 from linkforge.bench.records import measure_run
+from linkforge.terrain.course import CourseSpec
 
 
 def straight_walk(speed, power, n=3, dt=0.02, T=None, fall_at=None, direction="forward", jitter=0.0, seed=0):
@@ -37,7 +39,7 @@ def synthetic_results(spec_runs):
     runs = {}
     for (limb, direction), (speed, power, fall_at) in spec_runs.items():
         _, raw = straight_walk(speed, power, n=4, fall_at=fall_at, direction=direction, jitter=0.05,
-                               seed=hash((limb, direction)) % 1000)
+                               seed=zlib.crc32(f"{limb}/{direction}".encode()) % 1000)  # hash() varies per process
         runs[f"{limb}/{direction}"] = measure_run(limb=limb, direction=direction, policy=f"{limb}.pt", mass=3.8,
                                                   **raw)
     return {"course": course_doc(spec),

@@ -88,4 +88,4 @@ def test_config_refusals(tmp_path):
     assert g["train"]["envs"] == 2048 and g["train"]["terrain"] == "rough"
     assert g["train"]["overrides"]["terrain"]["proportions"] == [0.1, 0.1, 0.35, 0.25, 0.2]
     c = load_study_config()
-    assert c["train"]["terrain"] == "traverse" and c["train"]["device"] == "cpu"
+    assert c["train"]["terrain"] == "course-types" and c["train"]["device"] == "cpu"

@@ -3,8 +3,13 @@
 import numpy as np
 import pytest
 
-from linkforge.bench.errors import BenchError
-from linkforge.bench.wheel import TERRAINS, measure_trial, render_wheel, wheel_terrain
+from linkforge.bench.wheel import TERRAINS, measure_trial, render_wheel
+from linkforge.terrain import TerrainError, build
+
+
+def wheel_terrain(kind, difficulty=0.4, **kw):
+    """The benchmark builds its tiles through the terrain registry; so do these tests."""
+    return build("wheel-tile", kind=kind, difficulty=difficulty, **kw)
 
 
 def _h(t, x, y):
@@ -30,9 +35,9 @@ def test_terrains_shape_the_way_out_of_the_centre():
     for k in TERRAINS:
         t = wheel_terrain(k, 0.3)
         assert t.spawn[0, 0, 2] == pytest.approx(_h(t, 0, 0))
-    with pytest.raises(BenchError):
+    with pytest.raises(TerrainError, match="'lava' is unknown"):
         wheel_terrain("lava")
-    with pytest.raises(BenchError):
+    with pytest.raises(TerrainError, match="difficulty"):
         wheel_terrain("flat", 1.5)
 
 

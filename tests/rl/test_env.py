@@ -10,7 +10,7 @@ from tensordict import TensorDict
 from linkforge.design.hardware import MOTORS
 from linkforge.rl.config import LIMBS, MODELS, load_config
 from linkforge.rl.env import LinkforgeEnv
-from linkforge.rl.terrain import generate
+from linkforge.terrain.grid import generate
 
 
 def make(limb, model="closed", n=3, robot_cache=None, **over):

@@ -43,12 +43,15 @@ def test_shipped_policy_plays(limb, robot_cache):
 @pytest.mark.parametrize("limb", ["bennett", "planar", "spherical"])
 def test_study_policy_plays_on_the_course_terrain(limb, robot_cache):
     """examples/study/policies: the study's fine-tuned policies (height samples in) step the robot
-    they were trained on, on the traverse training terrain, without NaN."""
+    they were trained on, on the held-out course-types curriculum, without NaN."""
+    from linkforge.terrain import build
+
     folder = ROOT / "examples" / "study" / "policies" / limb
     policy, cfg = load_policy(folder)
-    assert cfg["terrain"]["kind"] == "traverse" and cfg["terrain"]["measure_heights"]
+    assert cfg["terrain"]["measure_heights"]
     assert cfg["env"]["init_from"].endswith(f"examples/policies/{limb}")
-    env = make_eval_env(cfg, num_envs=2, command=(1.0, 0.0, 0.0), cache_dir=robot_cache)
+    env = make_eval_env(cfg, num_envs=2, command=(1.0, 0.0, 0.0), terrain=build("course-types"),
+                        cache_dir=robot_cache)
     try:
         assert env.num_obs == json.loads((folder / "policy.json").read_text())["obs_dim"] > 48
         today = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()

@@ -6,7 +6,7 @@ import torch
 
 from linkforge.rl.backends.mujoco_cpu import MujocoCPU
 from linkforge.rl.scene import load_scene, robot_xml_path
-from linkforge.rl.terrain import flat_terrain
+from linkforge.terrain import flat_terrain
 
 
 @pytest.mark.slow

@@ -1,5 +1,6 @@
-"""Terrain generator: tile types by column, tile heights at a difficulty, the MuJoCo heightfield agreeing
-with Terrain.height_at, and the curriculum's promotion / demotion."""
+"""The training grids: tile types by column, tile heights at a difficulty, the two registered
+curricula (rough, course-types), the MuJoCo heightfield agreeing with Terrain.height_at, and the
+curriculum's promotion / demotion."""
 
 import mujoco
 import numpy as np
@@ -7,7 +8,10 @@ import pytest
 import torch
 
 from linkforge.rl.scene import add_ground
-from linkforge.rl.terrain import TERRAIN_TYPES, Terrain, TerrainError, generate, make_tile, tile_type_of, update_levels
+from linkforge.terrain import Terrain, TerrainError, build
+from linkforge.terrain.course import CourseSpec
+from linkforge.terrain.grid import COURSE_TYPES, generate, tile_type_of, top_slope, update_levels
+from linkforge.terrain.tiles import DEFAULT_TILE_PARAMS, TERRAIN_TYPES, make_tile
 
 
 def test_column_types_follow_the_proportions():
@@ -116,8 +120,6 @@ def test_curriculum_promotion_and_demotion():
 
 
 def _params():
-    from linkforge.rl.terrain import DEFAULT_TILE_PARAMS
-
     return dict(DEFAULT_TILE_PARAMS)
 
 
@@ -131,3 +133,95 @@ def test_height_at_off_the_map_stays_at_the_edge():
     out = t.height_at(x, y)
     assert torch.isfinite(out).all() and abs(float(out[2]) - 0.7) < 1e-5 and abs(float(out[3])) < 1e-6
     assert abs(float(t.height_at(np.array(250.0), np.array(0.1))) - 0.7) < 1e-5
+
+
+def _tiles(t):
+    """{(level, column): the tile's heights} of a grid terrain (border cells left out)."""
+    n = int(round(t.tile_size / t.horizontal_scale))
+    b = int(round(-t.origin[0] / t.horizontal_scale))
+    return {(r, c): t.heights[b + r * n:b + (r + 1) * n, b + c * n:b + (c + 1) * n]
+            for r in range(t.levels) for c in range(t.types)}
+
+
+def _centre_gradient(tile, hs):
+    """Steepest |dh/dx| along the tile's centre row and |dh/dy| along its centre column."""
+    c = tile.shape[0] // 2
+    return np.abs(np.diff(tile[:, c])).max() / hs, np.abs(np.diff(tile[c, :])).max() / hs
+
+
+def test_rough_is_legged_gyms_curriculum():
+    t = build("rough")
+    assert t.name == "rough" and (t.levels, t.types) == (5, 20) and t.tile_size == 8.0
+    counts = {k: t.tile_types.count(k) for k in TERRAIN_TYPES}
+    assert counts == {"smooth_slope": 2, "rough_slope": 2, "stairs_up": 7, "stairs_down": 5, "discrete": 4}
+    # robots spawn on each tile's centre, on its ground
+    np.testing.assert_allclose(t.spawn[:, :, 2], t.height_at(t.spawn[:, :, 0], t.spawn[:, :, 1]))
+    np.testing.assert_allclose(t.spawn[2, 3, :2], [2.5 * 8.0, 3.5 * 8.0])
+    # level 0 is the easiest: its stairs are the lowest of their column
+    tiles = _tiles(t)
+    col = t.tile_types.index("stairs_up")
+    assert np.ptp(tiles[0, col]) < np.ptp(tiles[2, col]) < np.ptp(tiles[4, col])
+
+
+def _ramp(tile, slope, hs):
+    """The smooth pyramid (up or down, whichever is closer) a slope tile of this slope is built on."""
+    from linkforge.terrain.tiles import pyramid_slope, quantize
+
+    n = tile.shape[0]
+    cands = [quantize(pyramid_slope(n, hs, sg * slope, DEFAULT_TILE_PARAMS["platform"]), 0.005) for sg in (1, -1)]
+    return min(cands, key=lambda c: np.abs(tile - c).max())
+
+
+def test_course_types_has_only_the_courses_ground_up_to_a_steeper_slope():
+    t = build("course-types")
+    assert t.name == "course-types" and (t.levels, t.types) == (5, 20)
+    assert set(t.tile_types) == set(COURSE_TYPES)
+    assert {k: t.tile_types.count(k) for k in COURSE_TYPES} == {"flat": 4, "smooth_slope": 8, "rough_slope": 8}
+    hs, tiles = t.horizontal_scale, _tiles(t)
+    course_rate = max(b.rate for b in CourseSpec().blocks)
+    assert top_slope(t.levels) == pytest.approx(0.32) and top_slope(t.levels) >= 0.3 > course_rate
+    for c, kind in enumerate(t.tile_types):
+        for r in range(t.levels):
+            tile, slope = tiles[r, c], 0.4 * r / t.levels
+            if kind == "flat":
+                assert np.all(tile == 0)
+            elif kind == "smooth_slope":
+                # slope 0.4 r / levels along the tile's centre lines (cells quantized to 5 mm)
+                np.testing.assert_array_equal(tile, _ramp(tile, slope, hs))
+                assert max(_centre_gradient(tile, hs)) == pytest.approx(slope, abs=0.05 + 1e-9)
+            else:
+                # the same ramp plus noise of +-0.05 m (the course's), uneven on every level
+                dev = tile - _ramp(tile, slope, hs)
+                assert np.abs(dev).max() <= 0.05 + 0.005 + 1e-9 and dev.std() > 0.015
+    top = [max(_centre_gradient(tiles[4, c], hs)) for c, k in enumerate(t.tile_types) if k == "smooth_slope"]
+    assert min(top) >= 0.3  # the steepest level is steeper than the course's 0.25
+
+
+def test_course_types_tiles_are_laid_for_forward_and_sideways_walking():
+    """A robot facing +x meets the same ramps walking forward (+x) and sideways (+y) from its spawn:
+    every slope tile's ramp is symmetric under swapping x and y (the rough tiles add noise to it)."""
+    t = build("course-types", seed=3)
+    hs, tiles = t.horizontal_scale, _tiles(t)
+    for (r, c), tile in tiles.items():
+        kind = t.tile_types[c]
+        if kind == "flat":
+            continue
+        ramp = _ramp(tile, 0.4 * r / t.levels, hs)
+        np.testing.assert_array_equal(ramp, ramp.T)
+        if kind == "smooth_slope":
+            np.testing.assert_array_equal(tile, tile.T)
+            if r == t.levels - 1:
+                gx, gy = _centre_gradient(tile, hs)
+                assert gx == gy >= 0.3
+
+
+def test_grid_arguments_are_checked():
+    with pytest.raises(TerrainError, match="proportions"):
+        build("course-types", proportions=[0.1, 0.1, 0.35, 0.25, 0.2])  # rough's five weights
+    with pytest.raises(TerrainError, match="difficulty_scale"):
+        build("rough", difficulty_scale=-1.0)
+    with pytest.raises(TerrainError, match="columns"):
+        build("course-types", columns=0)
+    # proportions pick the columns
+    t = build("course-types", columns=4, proportions=[0, 1, 1])
+    assert t.tile_types == ("smooth_slope", "smooth_slope", "rough_slope", "rough_slope")

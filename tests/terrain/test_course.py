@@ -1,10 +1,10 @@
-"""The traverse course: block lengths, slope rate, plateau heights, the rough surface."""
+"""The traverse course: block lengths, slope rate, plateau heights, the rough surface and its seed."""
 
 import numpy as np
 import pytest
 
-from linkforge.bench.course import Block, CourseSpec, build_course
-from linkforge.bench.errors import BenchError
+from linkforge.terrain import TerrainError, build
+from linkforge.terrain.course import COURSE_SEED, Block, CourseSpec, build_course, course_rng, heights_sha256
 
 
 def test_paper_blocks_lengths_and_names():
@@ -56,27 +56,40 @@ def test_heightfield_matches_the_profile_and_is_uniform_across_except_noise():
 
 
 def test_seed_changes_only_the_rough_block():
-    a = build_course(CourseSpec(seed=1)).heights
-    b = build_course(CourseSpec(seed=1)).heights
-    c = build_course(CourseSpec(seed=2)).heights
-    np.testing.assert_array_equal(a, b)
-    assert not np.array_equal(a, c)
+    a = build_course(CourseSpec(seed=1))
+    b = build_course(CourseSpec(seed=1))
+    c = build_course(CourseSpec(seed=2))
+    np.testing.assert_array_equal(a.heights, b.heights)
+    assert heights_sha256(a) == heights_sha256(b) != heights_sha256(c)
+    rough = a.x >= 18.0 - 1e-9  # the rough block, its start line included
+    assert not np.array_equal(a.heights[rough], c.heights[rough])
+    np.testing.assert_array_equal(a.heights[~rough], c.heights[~rough])
+    assert CourseSpec().seed == COURSE_SEED
+
+
+def test_course_stream_is_not_a_training_stream():
+    """Course seed N draws other numbers than numpy's default_rng(N), which the training grids use."""
+    for seed in (0, 1, 7, 12345):
+        assert not np.array_equal(course_rng(seed).random(16), np.random.default_rng(seed).random(16))
+        np.testing.assert_array_equal(course_rng(seed).random(4), course_rng(seed).random(4))
+    for bad in (-1, 1.5):
+        with pytest.raises(TerrainError, match="course seed"):
+            CourseSpec(seed=bad)
 
 
 @pytest.mark.parametrize("kw", [dict(kind="stairs"), dict(kind="slope", rate=0.25, height=1.0),
                                 dict(kind="slope", rate=0.0, height=0.5), dict(kind="flat", length=0.0)])
 def test_bad_blocks_refused(kw):
-    with pytest.raises(BenchError):
+    with pytest.raises(TerrainError):
         Block(**kw)
 
 
 @pytest.mark.parametrize("direction", ["forward", "sideways"])
 def test_env_terrain_lies_along_the_walking_direction(direction):
-    from linkforge.bench.course import to_terrain
     from linkforge.bench.records import course_frame
 
     m = build_course(CourseSpec())
-    t = to_terrain(m, direction)
+    t = build("course", direction=direction)  # the registry's course is the committed one
     rng = np.random.default_rng(0)
     s = rng.uniform(-0.5, 25.0, 200)
     lat = rng.uniform(-4.5, 4.5, 200)
@@ -89,18 +102,10 @@ def test_env_terrain_lies_along_the_walking_direction(direction):
     assert t.spawn.shape == (1, 1, 3) and t.spawn[0, 0, 2] == 0.0
 
 
-def test_training_terrain_has_only_the_course_types():
-    from linkforge.bench.course import training_terrain
-
-    t = training_terrain(levels=5, columns=4)
-    assert set(t.tile_types) == {"smooth_slope", "rough_slope"}
-    assert t.levels == 5 and t.types == 4
-
-
 def test_env_terrain_lookups_off_the_map_stay_in_bounds():
     import torch
 
-    from linkforge.bench.course import to_terrain
+    from linkforge.terrain.course import to_terrain
 
     m = build_course(CourseSpec())
     t = to_terrain(m, "sideways")

@@ -12,6 +12,12 @@ the paper trained on). The smooth block: 2 m up to 0.5 m, a 2 m plateau, 2 m dow
 is "higher": 2.5 m up to 0.625 m (exactly the legged_gym rough slope at slope 0.25), a 1 m plateau,
 2.5 m down, plus uniform noise of +-0.05 m (legged_gym's rough-slope noise) on a 0.2 m grid,
 interpolated to the heightfield resolution. All of it is configurable through `CourseSpec`.
+
+The course is a test terrain, held out from training: its rough surface is drawn from its own
+random stream (`course_rng`: the course seed together with a tag no training terrain uses), so no
+training seed can reproduce it, and the committed seed `COURSE_SEED` is what `linkforge bench
+traverse` uses unless `--course-seed` says otherwise. The training terrains are in
+`linkforge.terrain.grid`; tests/terrain/test_held_out.py checks that none of them contains the course.
 """
 
 from __future__ import annotations
@@ -21,9 +27,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from linkforge.bench.errors import BenchError
+from linkforge.terrain.heightfield import Terrain, TerrainError
 
 BLOCK_KINDS = ("flat", "slope", "rough_slope")
+COURSE_SEED = 0  # the committed course: the seed of its rough block's surface
+# Tags the course's random stream (numpy SeedSequence spawn key), so that course seed N and the
+# training terrains' seed N (numpy's default_rng(N)) draw from independent streams.
+COURSE_STREAM = 0x434F5253  # "CORS"
+
+
+def course_rng(seed: int) -> np.random.Generator:
+    """The random stream of the course's rough surface for `seed` (never a training terrain's)."""
+    if int(seed) != seed or seed < 0:
+        raise TerrainError(f"course seed = {seed!r} is invalid: it must be an integer >= 0")
+    return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(COURSE_STREAM,)))
 
 
 @dataclass(frozen=True)
@@ -38,16 +55,16 @@ class Block:
 
     def __post_init__(self):
         if self.kind not in BLOCK_KINDS:
-            raise BenchError(f"block kind = {self.kind!r} is unknown: choose one of {', '.join(BLOCK_KINDS)}")
+            raise TerrainError(f"block kind = {self.kind!r} is unknown: choose one of {', '.join(BLOCK_KINDS)}")
         if not (math.isfinite(self.length) and self.length > 0):
-            raise BenchError(f"block length = {self.length!r} m is invalid: it must be > 0 m")
+            raise TerrainError(f"block length = {self.length!r} m is invalid: it must be > 0 m")
         if self.kind != "flat":
             if not (math.isfinite(self.rate) and self.rate > 0):
-                raise BenchError(f"{self.kind} rate = {self.rate!r} is invalid: it must be > 0")
+                raise TerrainError(f"{self.kind} rate = {self.rate!r} is invalid: it must be > 0")
             if not (math.isfinite(self.height) and self.height > 0):
-                raise BenchError(f"{self.kind} height = {self.height!r} m is invalid: it must be > 0 m")
+                raise TerrainError(f"{self.kind} height = {self.height!r} m is invalid: it must be > 0 m")
             if self.plateau_length < -1e-9:
-                raise BenchError(
+                raise TerrainError(
                     f"{self.kind} height = {self.height:g} m at rate {self.rate:g} needs two ramps of "
                     f"{self.ramp_length:g} m, longer than the block ({self.length:g} m)"
                 )
@@ -95,21 +112,23 @@ class CourseSpec:
     vertical_scale: float = 0.005
     noise: float = 0.05
     noise_cell: float = 0.2
-    seed: int = 0
+    seed: int = COURSE_SEED
 
     def __post_init__(self):
+        if not (isinstance(self.seed, int | np.integer) and self.seed >= 0):
+            raise TerrainError(f"course seed = {self.seed!r} is invalid: it must be an integer >= 0")
         if not self.blocks:
-            raise BenchError("course blocks = () is invalid: a course needs at least one block")
+            raise TerrainError("course blocks = () is invalid: a course needs at least one block")
         for name in ("width", "horizontal_scale"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
-                raise BenchError(f"course {name} = {v!r} m is invalid: it must be > 0 m")
+                raise TerrainError(f"course {name} = {v!r} m is invalid: it must be > 0 m")
         for name in ("run_up", "run_out", "noise", "vertical_scale"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
-                raise BenchError(f"course {name} = {v!r} m is invalid: it must be >= 0 m")
+                raise TerrainError(f"course {name} = {v!r} m is invalid: it must be >= 0 m")
         if not (self.noise_cell >= self.horizontal_scale):
-            raise BenchError(
+            raise TerrainError(
                 f"course noise_cell = {self.noise_cell!r} m is invalid: it must be >= horizontal_scale "
                 f"({self.horizontal_scale} m)"
             )
@@ -184,7 +203,7 @@ class CourseMap:
 
 
 def build_course(spec: CourseSpec | None = None) -> CourseMap:
-    """Sample the course on its grid; the rough block's noise comes from `spec.seed`."""
+    """Sample the course on its grid; the rough block's noise comes from `course_rng(spec.seed)`."""
     spec = spec or CourseSpec()
     hs = spec.horizontal_scale
     nx = int(round((spec.run_up + spec.length + spec.run_out) / hs)) + 1
@@ -192,7 +211,7 @@ def build_course(spec: CourseSpec | None = None) -> CourseMap:
     x = -spec.run_up + np.arange(nx) * hs
     y = -spec.width / 2.0 + np.arange(ny) * hs
     h = np.repeat(spec.profile(x)[:, None], ny, axis=1)
-    rng = np.random.default_rng(spec.seed)
+    rng = course_rng(spec.seed)
     e = spec.edges
     for b, lo in zip(spec.blocks, e[:-1], strict=False):
         if b.kind != "rough_slope" or spec.noise == 0:
@@ -213,14 +232,12 @@ def build_course(spec: CourseSpec | None = None) -> CourseMap:
     return CourseMap(spec=spec, heights=h, origin=(float(x[0]), float(y[0])), start=(0.0, 0.0, 0.0))
 
 
-def to_terrain(course: CourseMap, direction: str = "forward"):
+def to_terrain(course: CourseMap, direction: str = "forward") -> Terrain:
     """The course as the RL env's `Terrain`, laid along world +x (forward) or world +y (sideways).
 
     The robots start at the world origin facing +x either way; walking sideways (commanded +vy,
     to the robot's left) they traverse the course along +y. One spawn point: the start line.
     """
-    from linkforge.rl.terrain import Terrain
-
     hs = course.horizontal_scale
     h = course.heights
     x0, y0 = course.origin  # course frame: progress, lateral
@@ -231,24 +248,14 @@ def to_terrain(course: CourseMap, direction: str = "forward"):
         heights = h[:, ::-1].T
         origin = (-(y0 + (h.shape[1] - 1) * hs), x0)
     else:
-        raise BenchError(f"direction = {direction!r} is unknown: choose forward or sideways")
+        raise TerrainError(f"direction = {direction!r} is unknown: choose forward or sideways")
     spawn = np.array([[[0.0, 0.0, float(course.height_at(0.0, 0.0))]]])
     return Terrain(heights=np.ascontiguousarray(heights), horizontal_scale=hs, origin=origin, spawn=spawn,
-                   tile_size=course.spec.length, tile_types=("traverse",), name=f"traverse_{direction}")
+                   tile_size=course.spec.length, tile_types=("course",), name=f"course_{direction}")
 
 
-def training_terrain(levels: int = 5, columns: int = 4, tile_size: float = 8.0, seed: int = 0,
-                     max_slope: float = 0.3, proportions=(0.5, 0.5, 0.0, 0.0, 0.0)):
-    """A legged_gym curriculum over the traverse course's terrain types only: smooth and rough
-    slopes whose lowest level is flat, rising to `max_slope` (above the course's 0.25) at the top
-    level; the rough tiles carry the same +-0.05 m noise as the course's rough block. This is the
-    RL env's `terrain = "traverse"` (the study's CPU default)."""
-    from linkforge.rl.terrain import DEFAULT_TILE_PARAMS, generate
+def heights_sha256(course: CourseMap) -> str:
+    """A fingerprint of the sampled course (its heights as float64), for the benchmark's records."""
+    import hashlib
 
-    # legged_gym: slope = 0.4 * difficulty, difficulty of row r = r / levels * difficulty_scale
-    top = (levels - 1) / levels
-    scale = max_slope / (DEFAULT_TILE_PARAMS["slope"] * top) if levels > 1 else 1.0
-    t = generate(levels=levels, columns=columns, tile_size=tile_size, proportions=proportions, seed=seed,
-                 difficulty_scale=scale)
-    t.name = "traverse"
-    return t
+    return hashlib.sha256(np.ascontiguousarray(course.heights, dtype="<f8").tobytes()).hexdigest()

@@ -1,0 +1,132 @@
+"""The `Terrain` type every terrain in linkforge is: heights on a regular grid plus spawn points.
+
+A `Terrain` is a plain height array in metres (``heights[i, j]`` is the ground height at
+``x = origin[0] + i * horizontal_scale``, ``y = origin[1] + j * horizontal_scale``) plus one spawn
+point per tile. The env turns it into a MuJoCo heightfield and samples heights around each robot
+from the same array, so what the policy perceives is what the simulator collides with.
+
+Anyone can build a Terrain by hand and pass it to the env; the generators in this package
+(`linkforge.terrain.grid`, `.course`, `.wheel`) and the registry (`linkforge.terrain.registry`) build
+the named ones.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from linkforge.errors import LinkforgeError
+
+
+class TerrainError(LinkforgeError, ValueError):
+    """A terrain parameter is invalid."""
+
+
+@dataclass
+class Terrain:
+    """Ground heights on a regular grid, and where robots start.
+
+    heights: (nx, ny) metres. spawn: (levels, types, 3) world points at the tile centres (z = ground).
+    tile_types: the type name of each column. A flat terrain has ``heights is None`` (a plane).
+    """
+
+    heights: np.ndarray | None
+    horizontal_scale: float = 0.1
+    origin: tuple[float, float] = (0.0, 0.0)
+    spawn: np.ndarray = field(default_factory=lambda: np.zeros((1, 1, 3)))
+    tile_size: float = 8.0
+    tile_types: tuple[str, ...] = ("flat",)
+    name: str = "custom"
+
+    def __post_init__(self):
+        if self.heights is not None:
+            self.heights = np.asarray(self.heights, dtype=np.float64)
+            if self.heights.ndim != 2 or min(self.heights.shape) < 2:
+                raise TerrainError(f"heights shape = {self.heights.shape} is invalid: need a 2-D array of at least 2 x 2")
+            if not np.all(np.isfinite(self.heights)):
+                raise TerrainError("heights contain NaN or inf: every cell must be a finite height in metres")
+        if not self.horizontal_scale > 0:
+            raise TerrainError(f"horizontal_scale = {self.horizontal_scale!r} is invalid: must be > 0 m")
+        self.spawn = np.asarray(self.spawn, dtype=np.float64)
+        if self.spawn.ndim == 2:
+            self.spawn = self.spawn[None]
+        if self.spawn.ndim != 3 or self.spawn.shape[-1] != 3:
+            raise TerrainError(f"spawn shape = {self.spawn.shape} is invalid: need (levels, types, 3)")
+
+    @property
+    def flat(self) -> bool:
+        return self.heights is None
+
+    @property
+    def levels(self) -> int:
+        return self.spawn.shape[0]
+
+    @property
+    def types(self) -> int:
+        return self.spawn.shape[1]
+
+    @property
+    def extent(self) -> tuple[float, float]:
+        """Size of the height grid in metres (x, y)."""
+        if self.heights is None:
+            return (0.0, 0.0)
+        nx, ny = self.heights.shape
+        return ((nx - 1) * self.horizontal_scale, (ny - 1) * self.horizontal_scale)
+
+    def height_at(self, x, y):
+        """Bilinear ground height at world points; works on numpy arrays or torch tensors."""
+        if self.heights is None:
+            return x * 0.0
+        try:
+            import torch
+        except ImportError:  # pragma: no cover
+            torch = None
+        if torch is not None and isinstance(x, torch.Tensor):
+            hmap = _torch_heights(self, x.device)
+            fx = (x - self.origin[0]) / self.horizontal_scale
+            fy = (y - self.origin[1]) / self.horizontal_scale
+            nx, ny = hmap.shape
+            fx = fx.clamp(0, nx - 1.000001)
+            fy = fy.clamp(0, ny - 1.000001)
+            # clamp the cell index too: in float32 nx - 1.000001 rounds to nx - 1 for large maps
+            i0 = fx.floor().long().clamp(0, nx - 2)
+            j0 = fy.floor().long().clamp(0, ny - 2)
+            tx = (fx - i0).to(hmap.dtype)
+            ty = (fy - j0).to(hmap.dtype)
+            h00 = hmap[i0, j0]
+            h10 = hmap[i0 + 1, j0]
+            h01 = hmap[i0, j0 + 1]
+            h11 = hmap[i0 + 1, j0 + 1]
+            out = h00 * (1 - tx) * (1 - ty) + h10 * tx * (1 - ty) + h01 * (1 - tx) * ty + h11 * tx * ty
+            return out.to(x.dtype)
+        x = np.asarray(x, dtype=np.float64)
+        y = np.asarray(y, dtype=np.float64)
+        nx, ny = self.heights.shape
+        fx = np.clip((x - self.origin[0]) / self.horizontal_scale, 0, nx - 1.000001)
+        fy = np.clip((y - self.origin[1]) / self.horizontal_scale, 0, ny - 1.000001)
+        i0 = np.clip(np.floor(fx).astype(int), 0, nx - 2)
+        j0 = np.clip(np.floor(fy).astype(int), 0, ny - 2)
+        tx, ty = fx - i0, fy - j0
+        h = self.heights
+        return (h[i0, j0] * (1 - tx) * (1 - ty) + h[i0 + 1, j0] * tx * (1 - ty)
+                + h[i0, j0 + 1] * (1 - tx) * ty + h[i0 + 1, j0 + 1] * tx * ty)
+
+
+_TORCH_CACHE: dict = {}
+
+
+def _torch_heights(terrain: Terrain, device):
+    import torch
+
+    key = (id(terrain), str(device))
+    hit = _TORCH_CACHE.get(key)
+    if hit is None or hit[0] is not terrain.heights:
+        hit = (terrain.heights, torch.as_tensor(terrain.heights, dtype=torch.float32, device=device))
+        _TORCH_CACHE[key] = hit
+    return hit[1]
+
+
+def flat_terrain(levels: int = 1) -> Terrain:
+    """A plane: every robot starts at the origin (each robot lives in its own physics world)."""
+    return Terrain(heights=None, spawn=np.zeros((levels, 1, 3)), tile_types=("flat",), name="flat")
