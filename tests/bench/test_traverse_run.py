@@ -2,6 +2,7 @@
 
 import csv
 import json
+import os
 import subprocess
 import sys
 
@@ -10,6 +11,7 @@ import pytest
 
 from linkforge.bench.errors import BenchError
 from linkforge.bench.traverse import run_traverse
+from linkforge.terrain.course import COURSE_SEED, CourseSpec, build_course, heights_sha256
 from tests.conftest import ROOT
 
 
@@ -35,6 +37,10 @@ def test_two_robot_run_writes_all_outputs(tmp_path, tiny_policy, bench_cache):
     rows = list(csv.DictReader(open(out / "results.csv")))
     assert {r["direction"] for r in rows} == {"forward", "sideways"}
     assert "| claim | paper | this run | verdict |" in (out / "report.md").read_text()
+    # the course is the committed one, whatever the simulation seed (3 here)
+    assert doc["meta"]["course_seed"] == doc["course"]["seed"] == COURSE_SEED
+    assert doc["course"]["heights_sha256"] == heights_sha256(build_course())
+    assert f"simulation seed 3, course seed {COURSE_SEED} " in (out / "report.md").read_text()
     with pytest.raises(BenchError, match="already exists"):
         run_traverse(limbs=["bennett"], policies={"bennett": tiny_policy}, robots=1, out=out, time_limit=0.1)
 
@@ -45,6 +51,7 @@ def test_two_robot_run_writes_all_outputs(tmp_path, tiny_policy, bench_cache):
     (["--policy", "bennett"], "write LIMB=PATH"),
     (["--policy", "bennett=/nonexistent/policy", "--limbs", "bennett"], "does not exist"),
     (["--policy", "planar=/x", "--limbs", "bennett"], "not in --limbs"),
+    (["--course-seed", "-1"], "course-seed = -1 is invalid"),
 ])
 def test_bad_input_is_one_line_exit_2(tmp_path, args, msg):
     p = subprocess.run([sys.executable, "-m", "linkforge.cli", "bench", "traverse", *args, "--out", str(tmp_path / "o")],
@@ -53,3 +60,18 @@ def test_bad_input_is_one_line_exit_2(tmp_path, args, msg):
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and msg in lines[0], p.stderr
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_course_seed_option_builds_another_surface_and_says_so(tmp_path, tiny_policy, bench_cache):
+    out = tmp_path / "s7"
+    p = subprocess.run([sys.executable, "-m", "linkforge.cli", "bench", "traverse", "--limbs", "bennett", "--policy",
+                        f"bennett={tiny_policy}", "--robots", "1", "--direction", "forward", "--time-limit", "0.2",
+                        "--course-seed", "7", "--out", str(out)], capture_output=True, text=True, cwd=ROOT,
+                       timeout=300, env={**os.environ, "LINKFORGE_CACHE": str(bench_cache)})
+    assert p.returncode == 0, p.stderr
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["meta"]["course_seed"] == doc["course"]["seed"] == 7 and doc["meta"]["seed"] == 0
+    assert doc["course"]["heights_sha256"] == heights_sha256(build_course(CourseSpec(seed=7)))
+    assert doc["course"]["heights_sha256"] != heights_sha256(build_course())
+    assert "simulation seed 0, course seed 7 " in (out / "report.md").read_text()
