@@ -150,7 +150,7 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
 @click.option("--envs", type=int, default=None, help="Training robots per limb.")
 @click.option("--robots", type=int, default=None, help="Benchmark robots per limb and direction.")
 @click.option("--seed", type=int, default=None)
-@click.option("--device", default=None, help="Torch device (cpu, cuda).")
+@click.option("--device", default=None, help="Torch device (cpu, cuda); cpu trains on native MuJoCo, cuda on MuJoCo Warp.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("study"), show_default=True,
               help="Study directory; rerunning resumes it.")
 @click.option("--force", is_flag=True, help="Rerun every stage even when it is up to date.")

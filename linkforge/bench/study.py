@@ -123,7 +123,10 @@ def load_study_config(preset: str = "cpu", path: Path | None = None, limbs=None,
     if seed is not None:
         cfg["seed"] = seed
     if device is not None:
+        # the device picks the physics, as for the benchmarks: native MuJoCo on the CPU (MuJoCo Warp
+        # runs there too, but compiles for minutes and then steps far slower), MuJoCo Warp on a GPU
         cfg["train"]["device"] = device
+        cfg["train"]["backend"] = "mujoco" if str(device).startswith("cpu") else "warp"
     cfg["preset"] = preset
     _validate(cfg)
     return cfg

@@ -8,6 +8,7 @@ import pytest
 from linkforge.bench.errors import BenchError
 from linkforge.bench.stages import stamp_path
 from linkforge.bench.study import load_study_config, run_study
+from linkforge.terrain.course import COURSE_SEED
 
 TINY = """
 [traverse]
@@ -89,3 +90,60 @@ def test_config_refusals(tmp_path):
     assert g["train"]["overrides"]["terrain"]["proportions"] == [0.1, 0.1, 0.35, 0.25, 0.2]
     c = load_study_config()
     assert c["train"]["terrain"] == "course-types" and c["train"]["device"] == "cpu"
+    assert c["traverse"]["course_seed"] == g["traverse"]["course_seed"] == COURSE_SEED
+    assert load_study_config(preset="gpu", device="cpu")["train"]["backend"] == "mujoco"
+    assert load_study_config(device="cuda")["train"]["backend"] == "warp"
+    for key, toml in (("train terrain", "[train]\nterrain = \"traverse\"\n"), ("train terrain", "[train]\nterrain = \"course\"\n"),
+                      ("wheel terrain", "[wheel]\nterrain = \"wheel-tile\"\n"), ("course_seed", "[traverse]\ncourse_seed = -2\n")):
+        bad.write_text(toml)
+        with pytest.raises(BenchError, match=key):
+            load_study_config(path=bad)
+
+
+GPU_TINY = """
+[traverse]
+directions = ["forward"]
+time_limit = 0.5
+
+[wheel]
+duration = 0.2
+"""
+
+
+@pytest.mark.slow
+def test_gpu_preset_runs_end_to_end_on_a_cpu(tmp_path, bench_cache):
+    """`linkforge study --preset gpu --device cpu` with tiny budgets: the paper-scale preset (rough
+    curriculum of 10 levels, from scratch, the wheel-leg stages) stays runnable where no GPU is lent."""
+    import os
+    import subprocess
+    import sys
+
+    from linkforge.terrain.course import COURSE_SEED
+    from tests.conftest import ROOT
+
+    (tmp_path / "tiny.toml").write_text(GPU_TINY)
+    out = tmp_path / "study"
+    p = subprocess.run([sys.executable, "-m", "linkforge.cli", "study", "--preset", "gpu", "--device", "cpu",
+                        "--config", str(tmp_path / "tiny.toml"), "--limbs", "bennett", "--iterations", "1",
+                        "--envs", "2", "--robots", "1", "--out", str(out)],
+                       capture_output=True, text=True, cwd=ROOT, timeout=900,
+                       env={**os.environ, "LINKFORGE_CACHE": str(bench_cache)})
+    assert p.returncode == 0, p.stderr[-3000:]
+    ran = dict(line.split(": ", 1) for line in p.stdout.splitlines() if ": ran" in line)
+    assert set(ran) == {"build/bennett", "train/bennett", "traverse", "build/bennett-wheel", "train/bennett-wheel",
+                        "wheel", "report"}, p.stdout
+    study = json.loads((out / "study.json").read_text())
+    assert study["preset"] == "gpu" and study["train"]["backend"] == "mujoco" and study["train"]["device"] == "cpu"
+    for limb in ("bennett", "bennett-wheel"):
+        run = json.loads((out / f"train/{limb}/config.json").read_text())
+        t = run["terrain"]
+        assert (t["kind"], t["levels"], t["columns"]) == ("rough", 10, 20) and t["measure_heights"]
+        assert t["proportions"] == [0.1, 0.1, 0.35, 0.25, 0.2] and "init_from" not in run["env"]
+        assert (out / f"train/{limb}/checkpoints/model_1.pt").exists()
+    trav = json.loads((out / "traverse/results.json").read_text())
+    assert trav["course"]["seed"] == COURSE_SEED and list(trav["runs"]) == ["bennett/forward"]
+    wheel = json.loads((out / "wheel/results.json").read_text())
+    assert len(wheel["cells"]) == 24 and wheel["meta"]["duration"] == 0.2
+    report = (out / "report.md").read_text()
+    assert "Preset `gpu`" in report and "terrain `rough` (legged_gym's curriculum" in report
+    assert "## Wheel-leg benchmark" in report and "## Traverse benchmark" in report
