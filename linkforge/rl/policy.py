@@ -101,6 +101,8 @@ def eval_config(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), terra
     cfg["randomization"]["enabled"] = False
     cfg["terrain"]["curriculum"] = False
     if terrain is not None:
+        if terrain != cfg["terrain"]["kind"]:
+            cfg["terrain"]["proportions"] = []  # they weight the run's terrain's tile types: take the new one's
         cfg["terrain"]["kind"] = terrain
     if episode_s is not None:
         cfg["env"]["episode_length_s"] = float(episode_s)
