@@ -25,6 +25,7 @@ LAZY_COMMANDS = {
     "export-policy": "linkforge.rl.commands:export_policy",
     "bench": "linkforge.bench.commands:bench",
     "study": "linkforge.bench.commands:study",
+    "view": "linkforge.view.commands:view",
 }
 
 
