@@ -51,9 +51,13 @@ class Page:
         self.page.wait_for_selector("canvas", timeout=timeout * 1000)
         self.page.wait_for_selector("[role=slider]", timeout=timeout * 1000)  # the GUI has arrived
 
+    def label(self, text: str):
+        """The GUI label with this text (viser splits labels into spans at - / . _ for wrapping)."""
+        return self.page.locator(f"xpath=//label[normalize-space(string(.))={_xpath_str(text)}]")
+
     def control(self, label: str):
         """The row of the GUI control with this label."""
-        return self.page.locator("div.mantine-Flex-root", has=self.page.locator(f"label:text-is('{label}')")).last
+        return self.page.locator("div.mantine-Flex-root", has=self.label(label)).last
 
     def set_number(self, label: str, value: float) -> None:
         """Type a value into a slider's number box and commit it, as a user would."""
@@ -108,6 +112,12 @@ def browser(width: int = 1280, height: int = 800):
                 ctx.close()
     finally:
         shutil.rmtree(profile, ignore_errors=True)
+
+
+def _xpath_str(s: str) -> str:
+    if "'" not in s:
+        return f"'{s}'"
+    return "concat(" + ", \"'\", ".join(f"'{p}'" for p in s.split("'")) + ")"
 
 
 def wait_for(predicate, timeout: float = 30.0, every: float = 0.05) -> bool:

@@ -261,14 +261,28 @@ class DesignView:
             self.build_log.content = f"**{K.error_line(exc)}**"
         else:
             self.builds += 1
-            shown = "\n".join(f"- `{p}`" for p in written[:60])
-            more = f"\n- ... {len(written) - 60} more" if len(written) > 60 else ""
-            self.build_log.content = f"wrote {len(written)} files to `{out.absolute()}`:\n\n{shown}{more}"
+            self.build_log.content = f"wrote {len(written)} files to `{out.absolute()}`:\n\n{_listing(written)}"
         finally:
             self.build_button.disabled = False
 
     def close(self) -> None:
         self._stop.set()
+
+
+def _listing(paths: list[Path]) -> str:
+    """Markdown: the top-level files, then each folder with its file count and first few names."""
+    top = sorted(str(p) for p in paths if len(Path(p).parts) == 1)
+    folders: dict[str, list[str]] = {}
+    for p in paths:
+        parts = Path(p).parts
+        if len(parts) > 1:
+            folders.setdefault(parts[0], []).append(str(Path(*parts[1:])))
+    lines = [f"- `{p}`" for p in top]
+    for f, names in sorted(folders.items()):
+        names = sorted(names)
+        head = ", ".join(f"`{n}`" for n in names[:3]) + (", ..." if len(names) > 3 else "")
+        lines.append(f"- `{f}/`: {len(names)} files ({head})")
+    return "\n".join(lines)
 
 
 def _clip(v: float, lo: float, hi: float) -> float:
