@@ -18,13 +18,26 @@ CHROMIUM_ARGS = [
     "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
     "--disable-background-networking", "--disable-component-update", "--disable-sync",
 ]
-# Keep the WebGL drawing buffer after each frame so that the page can read back what it shows.
+# Keep the WebGL drawing buffer after each frame so that the page can read back what it shows, and
+# count the frames each WebGL canvas draws (three.js clears the canvas once per frame it renders).
 PRESERVE_BUFFER = """
 (() => {
   const orig = HTMLCanvasElement.prototype.getContext;
+  window.__glFrames = new Map();
   HTMLCanvasElement.prototype.getContext = function (type, attrs) {
     if (type === 'webgl' || type === 'webgl2') attrs = Object.assign({}, attrs || {}, {preserveDrawingBuffer: true});
-    return orig.call(this, type, attrs);
+    const ctx = orig.call(this, type, attrs);
+    if (ctx && (type === 'webgl' || type === 'webgl2') && !ctx.__counted) {
+      ctx.__counted = true;
+      const canvas = this, clear = ctx.clear.bind(ctx);
+      window.__glFrames.set(canvas, 0);
+      ctx.clear = (mask) => {
+        if (mask & ctx.COLOR_BUFFER_BIT && ctx.getParameter(ctx.FRAMEBUFFER_BINDING) === null)
+          window.__glFrames.set(canvas, window.__glFrames.get(canvas) + 1);
+        return clear(mask);
+      };
+    }
+    return ctx;
   };
 })();
 """
@@ -60,7 +73,8 @@ class Page:
         return self.page.locator("div.mantine-Flex-root", has=self.label(label)).last
 
     def set_number(self, label: str, value: float) -> None:
-        """Type a value into a slider's number box and commit it, as a user would."""
+        """Type a value into a slider's number box, as a user would (viser sends it as it changes;
+        Enter then leaves the box)."""
         box = self.control(label).locator("input.mantine-NumberInput-input")
         box.fill(f"{value:g}")
         box.press("Enter")
@@ -72,20 +86,24 @@ class Page:
         self.page.wait_for_function("t => document.body.innerText.includes(t)", arg=text, timeout=timeout * 1000)
 
     def canvas_signature(self) -> list[int]:
-        """A 32 x 32 grey thumbnail of the 3D canvas (needs PRESERVE_BUFFER)."""
+        """A 64 x 40 thumbnail of the 3D canvas, RGBA (the canvas is transparent where nothing is drawn)."""
         return self.page.evaluate("""() => {
           const src = [...document.querySelectorAll('canvas')].sort((a, b) => b.width * b.height - a.width * a.height)[0];
-          const c = document.createElement('canvas'); c.width = 32; c.height = 32;
-          const g = c.getContext('2d'); g.drawImage(src, 0, 0, 32, 32);
-          const d = g.getImageData(0, 0, 32, 32).data; const out = [];
-          for (let i = 0; i < d.length; i += 4) out.push((d[i] + d[i + 1] + d[i + 2]) / 3 | 0);
-          return out; }""")
+          const c = document.createElement('canvas'); c.width = 64; c.height = 40;
+          const g = c.getContext('2d'); g.drawImage(src, 0, 0, 64, 40);
+          return Array.from(g.getImageData(0, 0, 64, 40).data); }""")
 
     def dismiss_notifications(self) -> None:
         """Close the toasts (chromium without a GPU gets a 'software WebGL' one)."""
         for b in self.page.locator(".mantine-Notification-root button").all():
             with contextlib.suppress(Exception):
                 b.click(timeout=1000)
+
+    def frames_drawn(self) -> int:
+        """Frames the largest WebGL canvas has drawn to the screen so far."""
+        return self.page.evaluate("""() => { let best = null, n = 0;
+          for (const [c, k] of window.__glFrames) if (!best || c.width * c.height > best.width * best.height) { best = c; n = k; }
+          return n; }""")
 
     def screenshot(self, path: Path) -> None:
         """A PNG of the page without toasts (chromium without a GPU gets a 'software WebGL' one)."""

@@ -169,13 +169,15 @@ class DesignView:
                         position=(0.0, 0.0, -s.design.limb.home_height))  # where the feet stand at home
             for k in ("body_front", "body_rear"):
                 m = s.meshes[k]
-                self._handles[k] = sc.add_mesh_simple(f"/robot/{k}", m.vertices, m.faces, color=K.BODY_RGB)
+                self._handles[k] = sc.add_mesh_simple(f"/robot/{k}", m.vertices, m.faces, color=K.BODY_RGB,
+                                                      cast_shadow=False, receive_shadow=False)
             for k in [b for b in s.meshes if b not in ("body_front", "body_rear")]:
                 frame = sc.add_frame(f"/robot/limb/{k}", show_axes=False)
                 m = s.meshes[k]
                 self._handles[k] = frame
                 self._handles[k + "/mesh"] = sc.add_mesh_simple(f"/robot/limb/{k}/mesh", m.vertices, m.faces,
-                                                                color=K.PART_RGB)
+                                                                color=K.PART_RGB, cast_shadow=False,
+                                                                receive_shadow=False)
             if "wheel" not in s.meshes and "wheel" in self._handles:
                 self._handles.pop("wheel").remove()
                 self._handles.pop("wheel/mesh").remove()

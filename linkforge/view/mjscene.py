@@ -74,7 +74,8 @@ class MjScene:
                 color = _rgb(m.geom_rgba[g]) if layer == "visual" else K.COLLISION_RGB
                 h = sc.add_mesh_simple(f"{self.frames[b].name}/{name}", mesh.vertices, mesh.faces, color=color,
                                        opacity=None if layer == "visual" else 0.5, position=m.geom_pos[g],
-                                       wxyz=m.geom_quat[g], visible=self.shown[layer])
+                                       wxyz=m.geom_quat[g], visible=self.shown[layer],
+                                       cast_shadow=False, receive_shadow=False)
                 self.layer_nodes[layer].append(h)
         self.closure_sites = [s for s in range(m.nsite) if int(m.site_group[s]) == CLOSURE_GROUP]
         self.closure_pairs = [(int(m.eq_obj1id[e]), int(m.eq_obj2id[e])) for e in range(m.neq)

@@ -19,6 +19,14 @@ PATH_RGB = (240, 150, 20)
 AXIS_RGB = (20, 20, 20)
 
 
+def light_for_software_rendering(server) -> None:
+    """Default lights without shadows and no image-based lighting: a browser without a GPU
+    (SwiftShader) spends most of a frame on those (the view benchmark, robot mode: a slider's
+    frame 960 -> 300 ms on a loaded 2-core machine)."""
+    server.scene.configure_default_lights(enabled=True, cast_shadow=False)
+    server.scene.configure_environment_map(None)
+
+
 def wxyz(R: np.ndarray) -> np.ndarray:
     """Unit quaternion (w, x, y, z) of a rotation matrix (Shepperd's method)."""
     R = np.asarray(R, dtype=float)

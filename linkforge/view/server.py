@@ -61,6 +61,9 @@ def start(source: Source, port: int = 8080, host: str = "127.0.0.1", cache_dir=N
     with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner; the CLI prints the URL itself
         server = viser.ViserServer(host=host, port=port, label=f"linkforge view: {source.mode}", verbose=False)
     try:
+        from linkforge.view.scenekit import light_for_software_rendering
+
+        light_for_software_rendering(server)
         if source.mode == "design":
             from linkforge.view.design_mode import DesignView
 
