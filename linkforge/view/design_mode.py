@@ -61,8 +61,10 @@ class DesignView:
         g = self.server.gui
         with g.add_folder("Design"):
             self.type = g.add_dropdown("type", ("bennett", "planar", "spherical"), initial_value=c.type)
-            self.a = g.add_slider("a (m)", min=0.05, max=0.30, step=0.001, initial_value=_clip(c.a, 0.05, 0.30))
-            self.b = g.add_slider("b (m)", min=0.05, max=0.50, step=0.001, initial_value=_clip(c.b, 0.05, 0.50),
+            self.a = g.add_slider("a (m)", min=0.05, max=0.30, step=0.001,
+                                  initial_value=round(_clip(c.a, 0.05, 0.30), 3))
+            self.b = g.add_slider("b (m)", min=0.05, max=0.50, step=0.001,
+                                  initial_value=round(_clip(c.b, 0.05, 0.50), 3),
                                   hint="Bennett: b = a sin(beta) / sin(alpha)")
             self.alpha = g.add_slider("alpha (deg)", min=5.0, max=175.0, step=0.5,
                                       initial_value=_clip(c.alpha, 5.0, 175.0))

@@ -61,7 +61,7 @@ class ReplayView:
         self.hist = {k: collections.deque(maxlen=n) for k in ("t", "speed", "cmd", "power")}
         server.scene.set_up_direction("+z")
         cam = server.initial_camera
-        cam.position, cam.look_at = (1.2, -1.2, 0.7), (0.0, 0.0, 0.2)
+        cam.position, cam.look_at = (0.75, -0.75, 0.45), (0.0, 0.0, 0.2)
         self._ground()
         self.scene = MjScene(server, self.m, "/robot", layers=("visual",))
         self._make_gui(command)

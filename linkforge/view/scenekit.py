@@ -25,6 +25,8 @@ def light_for_software_rendering(server) -> None:
     frame 960 -> 300 ms on a loaded 2-core machine)."""
     server.scene.configure_default_lights(enabled=True, cast_shadow=False)
     server.scene.configure_environment_map(None)
+    server.scene.add_light_hemisphere("/light/sky", sky_color=(255, 255, 255), ground_color=(90, 90, 100),
+                                      intensity=1.2)
 
 
 def wxyz(R: np.ndarray) -> np.ndarray:
