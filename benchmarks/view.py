@@ -144,12 +144,18 @@ def main(argv=None) -> int:
         finally:
             s.close()
         print(f"design mode, one limb, input-angle slider -> new frame: {_summary(lat_d, 'ms')}")
-        s = start(resolve(ROOT / "examples" / "policies" / "bennett"), port=_free_port())
+        s = start(resolve(ROOT / "examples" / "policies" / "bennett"), port=_free_port(), start=False)
         try:
+            t0 = time.perf_counter()
+            for _ in range(100):  # the simulation alone (replay paused, no page open)
+                s.view.step()
+            step_ms = 10 * (time.perf_counter() - t0)
+            s.view._toggle()  # play
             drawn, streamed, idle = replay_fps(new_page, s, args.seconds)
             rt = s.view.realtime
         finally:
             s.close()
+        print(f"replay, one policy step alone ({1000 * s.view.env.dt:.0f} ms simulated): {step_ms:.1f} ms")
         print(f"replay (bennett policy), frames drawn by the page: {_summary(drawn, 'fps')}  [target 30]")
         print(f"replay, frames streamed by the server: {_summary(streamed, 'fps')}; simulation at {rt:.2f} x "
               f"real time; page idle (paused): {idle:.1f} fps")
