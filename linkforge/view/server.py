@@ -35,7 +35,7 @@ class Session:
         try:
             self.view.close()
         finally:
-            self.server.stop()
+            _stop(self.server)
 
 
 def _port_free(host: str, port: int) -> bool:
@@ -77,6 +77,11 @@ def start(source: Source, port: int = 8080, host: str = "127.0.0.1", cache_dir=N
 
             view = ReplayView(server, source.path, cache_dir=cache_dir, **options)
     except BaseException:
-        server.stop()
+        _stop(server)
         raise
     return Session(server, view, source.mode)
+
+
+def _stop(server) -> None:
+    with contextlib.redirect_stdout(io.StringIO()):  # viser says "Server stopped" on stdout
+        server.stop()

@@ -69,3 +69,15 @@ def test_serves_until_ctrl_c():
             proc.kill()
     assert proc.returncode == 0, err[-2000:]
     assert "stopped" in out and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_unknown_replay_terrain_is_one_line(tmp_path):
+    from tests.conftest import ROOT
+
+    res = subprocess.run([sys.executable, "-m", "linkforge.cli", "view", str(ROOT / "examples" / "policies" / "bennett"),
+                          "--terrain", "nope", "--port", str(free_port())], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2, res.stderr[-2000:]
+    errs = [ln for ln in res.stderr.splitlines() if ln.startswith("linkforge:")]
+    assert errs == [errs[0]] and "terrain = 'nope' is unknown" in errs[0]
+    assert "Traceback" not in res.stderr and res.stdout == ""
