@@ -27,7 +27,8 @@ PLOT_HZ = 5.0
 HISTORY_S = 10.0
 GROUND_HALF = 6.0  # m, the drawn patch of a non-flat terrain around the start
 GROUND_STEP = 0.1  # m
-FOLLOW_HEIGHT = 0.2  # m, where a following camera looks, above the base's ground point
+FOLLOW_BELOW = 0.1  # m, a following camera looks this far below the base
+FOLLOW_OFFSET = (0.75, -0.75, 0.25)  # m, from where it looks until the client reports its own camera
 SPEED_MEAN = 10  # policy steps in the plotted speed's moving mean
 
 
@@ -61,7 +62,7 @@ class ReplayView:
         self.hist = {k: collections.deque(maxlen=n) for k in ("t", "speed", "cmd", "power")}
         server.scene.set_up_direction("+z")
         cam = server.initial_camera
-        cam.position, cam.look_at = (0.75, -0.75, 0.45), (0.0, 0.0, 0.2)
+        cam.position, cam.look_at = (0.75, -0.75, 0.45), (0.0, 0.0, 0.2)  # FOLLOW_OFFSET
         self._ground()
         self.scene = MjScene(server, self.m, "/robot", layers=("visual",))
         self._make_gui(command)
@@ -212,10 +213,12 @@ class ReplayView:
 
     def _follow(self, base: np.ndarray) -> None:
         """Keep each client's camera on the base, at the distance and angle that client chose."""
-        target = np.array([base[0], base[1], FOLLOW_HEIGHT])
+        target = np.array([base[0], base[1], base[2] - FOLLOW_BELOW])
         for client in list(self.server.get_clients().values()):
             cam = client.camera
             offset = np.asarray(cam.position) - np.asarray(cam.look_at)
+            if not 0.05 < np.linalg.norm(offset) < 50.0:  # the client has not reported its camera yet
+                offset = np.asarray(FOLLOW_OFFSET)
             with client.atomic():
                 cam.look_at = target
                 cam.position = target + offset
