@@ -53,7 +53,7 @@ demo: install  ## build the paper's Bennett robot (alpha 30 deg) into build/
 	$(BIN)/linkforge build --type bennett --alpha 30 --out build --force
 
 test: install  ## run the whole test suite
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto
 
 # Regenerate the lock from pyproject's ranges (newest versions they allow), hashes included. Then `make install`
 # and `make test`, and commit the lock with the change that needed it.

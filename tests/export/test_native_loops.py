@@ -10,6 +10,7 @@ from lxml import etree
 from linkforge.export.mjcf import CLOSURE_SPAN
 from linkforge.export.urdf import DRAKE_NS, rpy_matrix
 from tests.export.conftest import LIMBS
+from tests.export.poses import solver_poses
 
 NS = {"drake": DRAKE_NS}
 # The joint types Isaac Sim's URDF parser knows (parseJointType); its importer builds a joint
@@ -59,25 +60,8 @@ def drake_balls(path) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
 
 
 def _solver_poses(limb, side, n=4, seed=3):
-    """Joint configurations (all four legs) at random motor angles, passive angles from the solver."""
-    from linkforge.design import for_limb
-    from linkforge.kinematics.limb import CoaxialLimb
-    from linkforge.model.limb import loop_joint_angles
-
-    ck = CoaxialLimb(for_limb(limb).limb)
-    rng = np.random.default_rng(seed)
-    lim = ck.default_limits()
-    cfgs = [{}]  # home first
-    for _ in range(n):
-        q = rng.uniform(lim[:, 0] * 0.5, lim[:, 1] * 0.5)
-        j2, j4 = loop_joint_angles(ck, q)
-        cfg = {}
-        for lg in side["legs"]:
-            p = lg["name"]
-            cfg.update({f"{p}_hip": q[0], f"{p}_motor_a": q[1], f"{p}_motor_b": q[2], f"{p}_j2": float(j2),
-                        f"{p}_j4": float(j4)})
-        cfgs.append(cfg)
-    return cfgs
+    """Joint configurations (all four legs) at random motor angles, passive angles from the solver; home first."""
+    return [{}] + [cfg for _, cfg in solver_poses(limb, side, n, seed)]
 
 
 def _sidecar_points(side):

@@ -8,6 +8,7 @@ import pytest
 
 from linkforge.export.urdf import URDFExportError, render, rpy, rpy_matrix
 from tests.export.conftest import LIMBS
+from tests.export.poses import solver_poses
 
 
 def _random_rotations(n, seed=0):
@@ -38,20 +39,10 @@ def test_urdf_foot_matches_solver_and_loops_close(builds, limb):
     every foot where CoaxialLimb.fk says, and the sidecar's two frames of each closure coincide."""
     from linkforge.design import for_limb
     from linkforge.kinematics.limb import MIRROR, CoaxialLimb
-    from linkforge.model.limb import loop_joint_angles
 
     u, side = _load(builds(limb))
     ck = CoaxialLimb(for_limb(limb).limb)
-    rng = np.random.default_rng(1)
-    lim = ck.default_limits()
-    for _ in range(5):
-        q = rng.uniform(lim[:, 0] * 0.5, lim[:, 1] * 0.5)
-        j2, j4 = loop_joint_angles(ck, q)
-        cfg = {}
-        for lg in side["legs"]:
-            p = lg["name"]
-            cfg.update({f"{p}_hip": q[0], f"{p}_motor_a": q[1], f"{p}_motor_b": q[2], f"{p}_j2": float(j2),
-                        f"{p}_j4": float(j4)})
+    for q, cfg in solver_poses(limb, side, n=5, seed=1):
         u.update_cfg({k: v for k, v in cfg.items() if k in u.actuated_joint_names})
         for lg in side["legs"]:
             foot = u.get_transform(lg["foot_site"], "base")[:3, 3]
