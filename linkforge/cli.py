@@ -9,6 +9,8 @@ from __future__ import annotations
 import importlib
 import json
 import math
+import os
+import signal
 import sys
 from pathlib import Path
 
@@ -31,7 +33,7 @@ LAZY_COMMANDS = {
 
 def fail(message: str) -> "NoReturn":  # noqa: F821
     """One line on stderr and exit code 2."""
-    click.echo(f"linkforge: error: {message}", err=True)
+    click.echo(f"linkforge: error: {_one_line(message, 1000)}", err=True)
     sys.exit(2)
 
 
@@ -61,28 +63,91 @@ class LinkforgeGroup(click.Group):
         return super().get_command(ctx, name)
 
     def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        args = list(sys.argv[1:] if args is None else args)
+        debug = _debug_requested(args)
+        previous = _install_sigterm()
         try:
             rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
         except click.exceptions.Exit as exc:
             sys.exit(exc.exit_code)
-        except click.exceptions.Abort:
+        except (click.exceptions.Abort, KeyboardInterrupt):
             click.echo("linkforge: aborted", err=True)
             sys.exit(130)
-        except click.UsageError as exc:
-            fail(exc.format_message().replace("\n", " "))
+        except Terminated:
+            click.echo("linkforge: terminated", err=True)
+            sys.exit(143)
+        except click.ClickException as exc:
+            fail(exc.format_message())
         except LinkforgeError as exc:
-            fail(str(exc).replace("\n", " "))
-        except KeyboardInterrupt:
-            click.echo("linkforge: interrupted", err=True)
-            sys.exit(130)
+            if debug:
+                raise
+            fail(str(exc))
+        except OSError as exc:  # the file system said no: a path the user gave, not a bug
+            if debug:
+                raise
+            fail(_os_message(exc))
+        except Exception as exc:  # a bug: one line, the traceback only on request
+            if debug:
+                raise
+            click.echo(f"linkforge: internal error: {_one_line(f'{type(exc).__name__}: {exc}')} "
+                       "(rerun with --debug for the traceback)", err=True)
+            sys.exit(1)
+        finally:
+            _restore_sigterm(previous)
         if isinstance(rv, int) and rv:
             sys.exit(rv)
         sys.exit(0)
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that staging folders are cleaned up on the way out."""
+
+
+def _install_sigterm():
+    def handler(signum, frame):
+        raise Terminated()
+
+    try:
+        return signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread (e.g. a test runner's worker)
+        return None
+
+
+def _restore_sigterm(previous) -> None:
+    if previous is not None:
+        try:
+            signal.signal(signal.SIGTERM, previous)
+        except ValueError:
+            pass
+
+
+def _debug_requested(args: list[str]) -> bool:
+    if os.environ.get("LINKFORGE_DEBUG", "") not in ("", "0"):
+        return True
+    for a in args:  # the group's own options come before the command's name
+        if a == "--debug":
+            return True
+        if not a.startswith("-"):
+            return False
+    return False
+
+
+def _one_line(text: str, limit: int = 400) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _os_message(exc: OSError) -> str:
+    what = exc.strerror or str(exc)
+    if exc.filename is not None:
+        return f"{str(exc.filename)!r}: {what}" + (f" (-> {str(exc.filename2)!r})" if exc.filename2 else "")
+    return what
+
+
 @click.group(cls=LinkforgeGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="linkforge")
-def cli():
+@click.option("--debug", is_flag=True, help="Show the traceback of an error (also LINKFORGE_DEBUG=1).")
+def cli(debug):
     """linkforge: closed-loop robot limbs, from a few numbers to printable parts, simulator models
     and trained policies.
 
@@ -134,8 +199,15 @@ def _design_options(fn):
     return fn
 
 
+MAX_LENGTH = 10.0  # m: a link longer than this is not a printable robot's (and overflows the solver)
+
+
 def _make_design(type_, a, b, alpha, beta, branch, preset, wheel=False):
     from linkforge.design import design
+
+    for name, v in (("a", a), ("b", b)):
+        if v is not None and math.isfinite(v) and v > MAX_LENGTH:
+            raise LinkforgeError(f"{name} = {v:g} m is invalid: it must be a length in (0, {MAX_LENGTH:g}] m")
 
     return design(type=type_, a=a, b=b, alpha_deg=alpha, beta_deg=beta, branch=branch,
                   preset=preset, wheel=wheel)
@@ -209,6 +281,8 @@ def ik(type_, a, b, alpha, beta, branch, preset, foot, branch_ik, as_json):
     for name, v in zip("XYZ", foot, strict=True):
         if not math.isfinite(v):
             raise LinkforgeError(f"foot {name} = {v!r} m is invalid: it must be a finite coordinate in metres")
+    if foot[2] >= 0:
+        raise LinkforgeError(f"foot Z = {foot[2]!r} m is invalid: the foot must be below the hip axis (Z < 0)")
     if branch_ik is not None and branch_ik < 0:
         raise LinkforgeError(f"branch-ik = {branch_ik} is invalid: it must be an integer >= 0")
     d = _make_design(type_, a, b, alpha, beta, branch, preset)
@@ -259,16 +333,41 @@ def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collisi
       linkforge build --type planar --formats stl,mjcf --out build/planar
     """
     from linkforge.build import build as run_build
-    from linkforge.export.writer import OutputExistsError
+    from linkforge.export.registry import parse_formats
+    from linkforge.export.writer import check_output_dir
 
     d = _make_design(type_, a, b, alpha, beta, branch, preset, wheel)
-    if out.exists() and not force:  # refuse before any meshing, as the writer would after it
-        raise OutputExistsError(f"out = {str(out.absolute())!r} already exists: pass --force to replace it")
+    if formats is not None:
+        _nonempty_list("formats", formats)
+        parse_formats(formats)
+    check_output_dir(out, force=force)  # refuse before any meshing, as the writer would after it
+    if cache_dir is not None:
+        _check_cache_dir(cache_dir)
     written = run_build(d, out, formats=formats, force=force, collision=collision, cache_dir=cache_dir,
                         progress=lambda m: click.echo(f"  {m}"), settings=_part_settings(bed))
     click.echo(f"wrote {len(written)} files to {out}/ ({d.name}):")
     for p in written:
         click.echo(f"  {out / p}")
+
+
+def _nonempty_list(name: str, text: str) -> list[str]:
+    items = [t.strip() for t in text.split(",")]
+    if not any(items) or not all(items):
+        raise LinkforgeError(f"{name} = {text!r} is invalid: give a comma-separated list of names, none empty")
+    return items
+
+
+def _check_cache_dir(path: Path) -> None:
+    p = Path(path).expanduser().absolute()
+    if p.exists() and not p.is_dir():
+        raise LinkforgeError(f"cache-dir = {str(p)!r} is a file, not a directory")
+    anc = p
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if not anc.is_dir():
+        raise LinkforgeError(f"cache-dir = {str(p)!r} cannot be created: {str(anc)!r} is a file")
+    if not os.access(anc, os.W_OK | os.X_OK):
+        raise LinkforgeError(f"cache-dir = {str(p)!r} cannot be written: {str(anc)!r} is not writable")
 
 
 def _part_settings(bed: str):

@@ -200,11 +200,38 @@ def test_solve_requires_the_input_angle():
 
 
 @pytest.mark.parametrize("type_", ["bennett", "planar", "spherical"])
-@pytest.mark.parametrize("foot", [("1", "1", "1"), ("0", "0", "0"), ("0.5", "0.05", "-0.2")])
+@pytest.mark.parametrize("foot", [("1", "1", "-1"), ("0", "0", "-0.001"), ("0.5", "0.05", "-0.2")])
 def test_ik_refuses_unreachable_targets(type_, foot):
     res = run("ik", "--type", type_, "--foot", *foot)
     line = assert_one_line_error(res, "foot = [", "is unreachable", "the foot reaches |foot| in [")
     assert f"{float(foot[0])}" in line
+
+
+@pytest.mark.parametrize("z", ["0", "0.1", "1"])
+def test_ik_refuses_a_foot_on_or_above_the_hip_axis(z):
+    """The help says the foot must be below the hip axis: Z >= 0 is refused, not solved."""
+    assert_one_line_error(run("ik", "--foot", "0.03", "0.045", z), f"foot Z = {float(z)!r} m", "below the hip axis")
+
+
+@pytest.mark.parametrize("value", ["1e308", "11", "1e20"])
+def test_solve_refuses_absurd_lengths(value):
+    assert_one_line_error(run("solve", "--a", value, "--input-angle", "60"), "a = ", "(0, 10] m")
+
+
+def test_internal_errors_are_one_line_with_a_debug_hint(monkeypatch):
+    """A bug (not bad input) is one line and exit 1; --debug shows the traceback instead."""
+    import linkforge.kinematics.loop as loop
+
+    def boom(*a, **k):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(loop, "solve_loop", boom)
+    res = run("solve", "--input-angle", "60")
+    assert res.exit_code == 1
+    assert res.stderr.splitlines() == ["linkforge: internal error: ZeroDivisionError: a bug "
+                                       "(rerun with --debug for the traceback)"]
+    res = run("--debug", "solve", "--input-angle", "60")
+    assert res.exit_code == 1 and isinstance(res.exception, ZeroDivisionError)
 
 
 @pytest.mark.parametrize("args,needles", [

@@ -5,11 +5,16 @@ Heavy work (MuJoCo, torch, matplotlib) is imported inside the library calls.
 
 from __future__ import annotations
 
+import copy
 import shlex
 import sys
 from pathlib import Path
 
 import click
+
+from linkforge.cli_types import Bounded, check_device, seed_type
+
+ROBOTS = Bounded("robots", 1, 10000, integer=True)
 
 
 def _say(msg: str) -> None:
@@ -36,16 +41,18 @@ def bench():
               help="Comma-separated limbs to benchmark.")
 @click.option("--policy", "policies", multiple=True, metavar="LIMB=PATH",
               help="A limb's policy (run directory or checkpoint); repeatable. Default: examples/policies/LIMB.")
-@click.option("--robots", type=int, default=30, show_default=True, help="Robots per limb and direction.")
+@click.option("--robots", type=ROBOTS, default=30, show_default=True, help="Robots per limb and direction.")
 @click.option("--direction", type=click.Choice(["forward", "sideways", "both"]), default="both", show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the simulation (observation noise).")
-@click.option("--course-seed", type=int, default=None,
+@click.option("--seed", type=seed_type(), default=0, show_default=True,
+              help="Seed of the simulation (observation noise).")
+@click.option("--course-seed", type=seed_type("course-seed"), default=None,
               help="Seed of the course's rough surface. Default: the committed course's (linkforge.terrain.course.COURSE_SEED).")
-@click.option("--time-limit", type=float, default=60.0, show_default=True,
-              help="Seconds a robot has to finish the 24 m course.")
-@click.option("--stall-time", type=float, default=20.0, show_default=True,
+@click.option("--time-limit", type=Bounded("time-limit", 0, 3600, lo_open=True, unit="s"), default=60.0,
+              show_default=True, help="Seconds a robot has to finish the 24 m course.")
+@click.option("--stall-time", type=Bounded("stall-time", 0, 3600, unit="s"), default=20.0, show_default=True,
               help="A robot gaining < 0.25 m in this many seconds is stuck and stops (0: never).")
-@click.option("--speed", "command_speed", type=float, default=1.0, show_default=True, help="Commanded speed, m/s.")
+@click.option("--speed", "command_speed", type=Bounded("speed", 0, 2, lo_open=True, unit="m/s"), default=1.0,
+              show_default=True, help="Commanded speed, m/s.")
 @click.option("--device", default="cpu", show_default=True, help="Torch device of the env and policy.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("bench/traverse"), show_default=True,
               help="Output directory (written atomically).")
@@ -62,8 +69,20 @@ def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, 
       linkforge bench traverse --policy bennett=runs/bennett --limbs bennett --out bench/b --force
       linkforge bench traverse --course-seed 1 --out bench/seed1     # the same course, another rough surface
     """
-    from linkforge.bench.traverse import parse_directions, parse_limbs, parse_policy_args, run_traverse
+    from linkforge.bench.traverse import (
+        parse_directions,
+        parse_limbs,
+        parse_policy_args,
+        resolve_policies,
+        run_traverse,
+    )
+    from linkforge.export.writer import check_output_dir
+    from linkforge.rl.commands import check_policy_source
 
+    check_device(device)
+    check_output_dir(out, force=force, kinds=("benchmark",))
+    for limb, p in resolve_policies(parse_limbs(limbs), parse_policy_args(policies)).items():
+        check_policy_source(p, f"policy for {limb}")
     res = run_traverse(limbs=parse_limbs(limbs), policies=parse_policy_args(policies), robots=robots,
                        directions=parse_directions(direction), seed=seed, course_seed=course_seed, out=out,
                        time_limit=time_limit,
@@ -101,11 +120,14 @@ def _summary(res: dict, out: Path) -> None:
               help="The wheel-leg policy (run directory or checkpoint). Default: examples/policies/bennett-wheel.")
 @click.option("--terrains", default="flat,discrete,rough_slope,slope,stairs_down,stairs_up", show_default=True)
 @click.option("--commands", "cmds", default="forward,backward,left,right", show_default=True)
-@click.option("--robots", type=int, default=10, show_default=True, help="Robots per terrain and command.")
-@click.option("--speed", "command_speed", type=float, default=0.6, show_default=True, help="Commanded speed, m/s.")
-@click.option("--duration", type=float, default=10.0, show_default=True, help="Seconds per trial.")
-@click.option("--difficulty", type=float, default=0.4, show_default=True, help="Terrain difficulty in [0, 1].")
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--robots", type=ROBOTS, default=10, show_default=True, help="Robots per terrain and command.")
+@click.option("--speed", "command_speed", type=Bounded("speed", 0, 2, lo_open=True, unit="m/s"), default=0.6,
+              show_default=True, help="Commanded speed, m/s.")
+@click.option("--duration", type=Bounded("duration", 0, 3600, lo_open=True, unit="s"), default=10.0,
+              show_default=True, help="Seconds per trial.")
+@click.option("--difficulty", type=Bounded("difficulty", 0, 1), default=0.4, show_default=True,
+              help="Terrain difficulty in [0, 1].")
+@click.option("--seed", type=seed_type(), default=0, show_default=True)
 @click.option("--device", default="cpu", show_default=True)
 @click.option("--out", type=click.Path(path_type=Path), default=Path("bench/wheel"), show_default=True)
 @click.option("--force", is_flag=True, help="Replace an existing output directory.")
@@ -117,8 +139,14 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
     Example:
       linkforge bench wheel --policy runs/wheel --robots 5 --out bench/wheel
     """
+    from linkforge.bench.traverse import shipped_policy
     from linkforge.bench.wheel import run_wheel
+    from linkforge.export.writer import check_output_dir
+    from linkforge.rl.commands import check_policy_source
 
+    check_device(device)
+    check_output_dir(out, force=force, kinds=("benchmark",))
+    check_policy_source(policy if policy is not None else shipped_policy("bennett-wheel"))
     res = run_wheel(policy=policy, terrains=terrains, commands=cmds, robots=robots, command_speed=command_speed,
                     duration=duration, difficulty=difficulty, seed=seed, device=device, out=out, force=force,
                     command_line=_command_line(), progress=_say)
@@ -146,10 +174,11 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
 @click.option("--config", "config_path", type=click.Path(path_type=Path, dir_okay=False), default=None,
               help="A study TOML merged over the preset.")
 @click.option("--limbs", default=None, help="Comma-separated limbs (default: the config's).")
-@click.option("--iterations", type=int, default=None, help="Training iterations per limb.")
-@click.option("--envs", type=int, default=None, help="Training robots per limb.")
-@click.option("--robots", type=int, default=None, help="Benchmark robots per limb and direction.")
-@click.option("--seed", type=int, default=None)
+@click.option("--iterations", type=Bounded("iterations", 1, 10**7, integer=True), default=None,
+              help="Training iterations per limb.")
+@click.option("--envs", type=Bounded("envs", 1, 65536, integer=True), default=None, help="Training robots per limb.")
+@click.option("--robots", type=ROBOTS, default=None, help="Benchmark robots per limb and direction.")
+@click.option("--seed", type=seed_type(), default=None)
 @click.option("--device", default=None, help="Torch device (cpu, cuda); cpu trains on native MuJoCo, cuda on MuJoCo Warp.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("study"), show_default=True,
               help="Study directory; rerunning resumes it.")
@@ -167,10 +196,68 @@ def study(preset, config_path, limbs, iterations, envs, robots, seed, device, ou
       linkforge study --iterations 2 --envs 8 --robots 2 --out /tmp/tiny   # a smoke run
     """
     from linkforge.bench.study import load_study_config, run_study
+    from linkforge.export.writer import check_output_dir
 
+    if config_path is not None:
+        check_study_toml(config_path, preset)
+    check_output_dir(out, kinds=("study",), into=True)
     cfg = load_study_config(preset=preset, path=config_path, limbs=limbs, iterations=iterations, envs=envs,
                             robots=robots, seed=seed, device=device)
+    check_study_values(cfg)
     done = run_study(cfg, out, force=force, progress=_say, command_line=_command_line())
     for d in done:
         click.echo(f"{d['stage']}: {d['status']}" + (f" ({d['wall_s']:.0f} s)" if "wall_s" in d else ""))
     click.echo(f"report: {out}/report.md")
+
+
+def check_study_toml(path: Path, preset: str) -> None:
+    """A study TOML: known keys (nearest valid one named) with values of the preset's types."""
+    from linkforge.bench.study import PRESETS
+    from linkforge.inputs import check_schema, read_toml
+    from linkforge.rl.config import check_config_doc
+
+    doc = read_toml(path, "config")
+    where = f"config {str(path)!r}"
+    from linkforge.bench.errors import BenchError
+
+    try:
+        tmpl = copy.deepcopy(PRESETS.get(preset, PRESETS["cpu"]))
+        tmpl["train"]["overrides"], tmpl["train"]["limb"] = {}, {}
+        check_schema(doc, tmpl, open_keys=("train.overrides", "train.limb"), error=BenchError)
+        check_config_doc((doc.get("train") or {}).get("overrides") or {})
+        for _limb, over in ((doc.get("train") or {}).get("limb") or {}).items():
+            check_config_doc(over)
+    except BenchError as exc:
+        raise BenchError(f"{where}: {exc}") from None
+    except Exception as exc:
+        from linkforge.errors import LinkforgeError
+
+        if isinstance(exc, LinkforgeError):
+            raise BenchError(f"{where}: {exc}") from None
+        raise
+
+
+def check_study_values(cfg: dict) -> None:
+    """Ranges of the study's numbers (the types are the TOML schema's), before any stage runs."""
+    from linkforge.bench.errors import BenchError
+
+    def within(name, v, lo, hi, lo_open=False):
+        import math
+
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v > hi or (
+                v <= lo if lo_open else v < lo):
+            raise BenchError(f"{name} = {v!r} is invalid: it must be a finite number in "
+                             f"{'(' if lo_open else '['}{lo:g}, {hi:g}]")
+
+    tv, wh = cfg["traverse"], cfg["wheel"]
+    within("traverse.time_limit", tv["time_limit"], 0, 3600, lo_open=True)
+    within("traverse.speed", tv["speed"], 0, 2, lo_open=True)
+    within("traverse.stall_time", tv["stall_time"], 0, 3600)
+    within("traverse.robots", tv["robots"], 1, 10000)
+    within("wheel.speed", wh["speed"], 0, 2, lo_open=True)
+    within("wheel.duration", wh["duration"], 0, 3600, lo_open=True)
+    within("wheel.difficulty", wh["difficulty"], 0, 1)
+    within("wheel.robots", wh["robots"], 1, 10000)
+    within("wheel.iterations", wh["iterations"], 1, 10**7)
+    within("seed", cfg["seed"], 0, 2**32 - 1)
+    check_device(cfg["train"].get("device"), "train.device")

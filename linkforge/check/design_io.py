@@ -1,13 +1,25 @@
-"""Read a build directory's design back (design.json) for the checks."""
+"""Read a build directory's design back (design.json) for the checks, against the design's schema."""
 
 from __future__ import annotations
 
-import json
 import math
+from functools import lru_cache
 from pathlib import Path
 
 from linkforge.design.params import BodyDesign, LimbDesign, LoopDesign, RobotDesign
 from linkforge.errors import LinkforgeError
+
+
+class DesignFileError(LinkforgeError, ValueError):
+    """design.json is missing, malformed, or names keys or values a design cannot have."""
+
+
+@lru_cache(maxsize=1)
+def design_schema() -> dict:
+    """The keys and value types of RobotDesign.to_dict() (the paper preset's, wheel variant included)."""
+    from linkforge.design import design
+
+    return design(wheel=True).to_dict()
 
 
 def design_from_dict(d: dict) -> RobotDesign:
@@ -21,10 +33,43 @@ def design_from_dict(d: dict) -> RobotDesign:
     return RobotDesign(name=d["name"], limb=limb, body=body, **kw)
 
 
+def check_design_dict(d, where: str) -> None:
+    """Unknown keys name the nearest valid one; wrong types name key, value and expected type;
+    every key a design needs is present."""
+    from linkforge.inputs import check_schema
+
+    schema = design_schema()
+    try:
+        check_schema(d, schema, "design", error=DesignFileError)
+    except DesignFileError as exc:
+        raise DesignFileError(f"{where}: {exc}") from None
+
+    def missing(doc, tmpl, path):
+        for k, v in tmpl.items():
+            if k in ("branch_name", "K"):  # derived, recomputed from the rest
+                continue
+            if k not in doc:
+                raise DesignFileError(f"{where}: key {path + '.' + k!r} is missing")
+            if isinstance(v, dict):
+                missing(doc[k], v, f"{path}.{k}")
+
+    missing(d, {k: v for k, v in schema.items() if k in ("name", "limb", "body")}, "design")
+
+
 def load_design(build_dir: Path) -> RobotDesign:
+    from linkforge.inputs import InputFileError, read_json
+
     p = Path(build_dir) / "design.json"
     try:
-        doc = json.loads(p.read_text())
+        doc = read_json(p, "design")
+    except InputFileError as exc:
+        raise DesignFileError(str(exc)) from None
+    if "design" not in doc:
+        raise DesignFileError(f"design = {str(p)!r} has no 'design' key")
+    check_design_dict(doc["design"], f"design = {str(p)!r}")
+    try:
         return design_from_dict(doc["design"])
-    except (OSError, KeyError, ValueError) as exc:
-        raise LinkforgeError(f"design = {str(p)!r} cannot be read back: {exc}") from exc
+    except LinkforgeError as exc:
+        raise DesignFileError(f"design = {str(p)!r} is not a valid design: {exc}") from None
+    except (KeyError, TypeError, ValueError) as exc:
+        raise DesignFileError(f"design = {str(p)!r} cannot be read back: {exc}") from None

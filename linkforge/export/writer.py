@@ -1,37 +1,191 @@
-"""The one place that puts an output directory on disk: build in a temporary sibling, then move.
+"""The one place that puts an output directory on disk: build in a staging sibling, then move.
 
 An interrupted or refused build leaves no half-written directory; an existing directory is
-replaced only with force=True.
+replaced only with force=True, and only when linkforge wrote it (it holds one of the manifests in
+OUTPUT_MANIFESTS). Staging folders are named `.<name>.linkforge-staging-<pid>-<random>`; the next
+write of the same output removes those whose process is gone (a SIGKILL cannot clean up).
 """
 
 from __future__ import annotations
 
 import contextlib
+import json
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path
 
 from linkforge.errors import LinkforgeError
 
+STAGING = "linkforge-staging"
+MAX_NAME_BYTES = 200  # leaves room for the staging prefix and suffix within NAME_MAX (255)
+
 
 class OutputExistsError(LinkforgeError):
     pass
 
 
-@contextlib.contextmanager
-def atomic_output_dir(out: Path, force: bool = False):
-    """Yield a temporary directory; on success it becomes `out` (replacing it only with force)."""
+class OutputPathError(LinkforgeError):
+    """An output path cannot be written (a file, an unwritable parent, a name too long)."""
+
+
+def _doc(path: Path):
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _is_build(d: Path) -> bool:
+    doc = _doc(d / "manifest.json")
+    return isinstance(doc, dict) and "linkforge_version" in doc and "files" in doc
+
+
+def _is_run(d: Path) -> bool:
+    doc = _doc(d / "config.json")
+    return isinstance(doc, dict) and isinstance(doc.get("env"), dict) and isinstance(doc.get("train"), dict)
+
+
+def _is_bench(d: Path) -> bool:
+    doc = _doc(d / "results.json")
+    return isinstance(doc, dict) and isinstance(doc.get("meta"), dict) and "linkforge_version" in doc["meta"]
+
+
+def _is_study(d: Path) -> bool:
+    doc = _doc(d / "study.json")
+    return isinstance(doc, dict) and "limbs" in doc and "train" in doc
+
+
+def _is_export(d: Path) -> bool:
+    doc = _doc(d / "policy.json")
+    return isinstance(doc, dict) and "checkpoint" in doc and "num_actions" in doc
+
+
+# kind -> (the manifest file that marks it, its recogniser)
+OUTPUT_MANIFESTS = {
+    "build": ("manifest.json", _is_build),
+    "run": ("config.json", _is_run),
+    "benchmark": ("results.json", _is_bench),
+    "study": ("study.json", _is_study),
+    "export": ("policy.json", _is_export),
+}
+
+
+def output_kind(path: Path) -> str | None:
+    """Which linkforge command wrote this directory (by its manifest), or None."""
+    path = Path(path)
+    if not path.is_dir():
+        return None
+    for kind, (_, ok) in OUTPUT_MANIFESTS.items():
+        if ok(path):
+            return kind
+    return None
+
+
+def _is_empty_dir(path: Path) -> bool:
+    try:
+        return path.is_dir() and next(path.iterdir(), None) is None
+    except OSError:
+        return False
+
+
+def check_output_dir(out: Path, force: bool = False, kinds=None, what: str = "out", into: bool = False) -> Path:
+    """Refuse, before any expensive work, an output directory that cannot or may not be written.
+
+    kinds: the linkforge outputs that may be replaced (default: any). into: the command writes into
+    an existing output of one of `kinds` (a run, an export) instead of replacing it.
+    Returns the absolute path.
+    """
+    kinds = tuple(kinds or OUTPUT_MANIFESTS)
+    out = Path(out).expanduser().absolute()
+    label = f"{what} = {str(out)!r}"
+    if len(out.name.encode()) > MAX_NAME_BYTES:
+        raise OutputPathError(f"{what} name is {len(out.name.encode())} bytes long: it must be at most "
+                              f"{MAX_NAME_BYTES} bytes")
+    if any(len(p.encode()) > 255 for p in out.parts):
+        raise OutputPathError(f"{label} has a path component longer than 255 bytes")
+    if out.exists() or out.is_symlink():
+        if not out.is_dir():
+            raise OutputPathError(f"{label} is a file, not a directory: choose another {what}")
+        if not _is_empty_dir(out):
+            kind = output_kind(out)
+            names = f"linkforge {kinds[0]}" if len(kinds) == 1 else "linkforge"
+            if kind not in kinds:
+                raise OutputExistsError(
+                    f"{label} already exists and holds files linkforge did not write (no {names} manifest): "
+                    f"refusing to touch it; choose a new or empty directory")
+            if not force and not into:
+                raise OutputExistsError(f"{label} already exists: pass --force to replace it")
+            if not into:
+                cwd = Path.cwd().absolute()
+                if cwd == out or out in cwd.parents:
+                    raise OutputExistsError(f"{label} is the current directory or holds it: refusing to replace it; "
+                                            "run from elsewhere")
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise OutputPathError(f"{label} is not writable")
+    anc = out.parent
+    while not anc.exists():
+        if anc.is_symlink() or anc == anc.parent:
+            break
+        anc = anc.parent
+    if anc.exists() and not anc.is_dir():
+        raise OutputPathError(f"{label} cannot be created: {str(anc)!r} is a file, not a directory")
+    if not os.access(anc, os.W_OK | os.X_OK):
+        raise OutputPathError(f"{label} cannot be written: {str(anc)!r} is not writable")
+    return out
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def clean_stale_staging(out: Path) -> list[Path]:
+    """Remove the staging and half-replaced siblings of `out` left by linkforge processes that died."""
     out = Path(out).absolute()
-    if out.exists() and not force:
-        raise OutputExistsError(f"out = {str(out)!r} already exists: pass --force to replace it")
-    if out.exists() and not out.is_dir():
-        raise OutputExistsError(f"out = {str(out)!r} is a file, not a directory")
+    parent = out.parent
+    if not parent.is_dir():
+        return []
+    esc = re.escape(out.name)
+    ours = re.compile(rf"^\.{esc}\.(?:{STAGING}|old)-(\d+)(?:-[A-Za-z0-9_]+)?$")
+    legacy = re.compile(rf"^\.{esc}\.tmp-[A-Za-z0-9_]{{8}}$")  # linkforge <= 0.x: mkdtemp without a pid
+    removed = []
+    for p in parent.iterdir():
+        m = ours.match(p.name)
+        if (m and not _pid_alive(int(m.group(1)))) or (legacy.match(p.name) and p.is_dir()):
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p, ignore_errors=True)
+                removed.append(p)
+    return removed
+
+
+def staging_dir(out: Path) -> Path:
+    """A fresh staging folder next to `out` (same filesystem, so the final move is a rename)."""
+    out = Path(out).absolute()
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    return Path(tempfile.mkdtemp(prefix=f".{out.name}.{STAGING}-{os.getpid()}-", dir=out.parent))
+
+
+@contextlib.contextmanager
+def atomic_output_dir(out: Path, force: bool = False, kinds=None):
+    """Yield a staging directory; on success it becomes `out`.
+
+    An existing non-empty `out` is replaced only with force, and only when it is a linkforge output
+    of `kinds` (default: any); an empty directory is replaced.
+    """
+    out = check_output_dir(out, force=force, kinds=kinds)
+    clean_stale_staging(out)
+    tmp = staging_dir(out)
     try:
         yield tmp
         if out.exists():
+            check_output_dir(out, force=force, kinds=kinds)  # still ours after the work
             old = out.with_name(f".{out.name}.old-{os.getpid()}")
             os.replace(out, old)
             os.replace(tmp, out)
@@ -58,7 +212,7 @@ def write_atomic(path: Path, data: bytes | str) -> None:
     """Write one file atomically (temporary file in the same directory, then rename)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{STAGING}-{os.getpid()}-", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data.encode() if isinstance(data, str) else data)

@@ -14,8 +14,79 @@ from pathlib import Path
 
 import click
 
+from linkforge.cli_types import Bounded, check_device, seed_type
 from linkforge.errors import LinkforgeError
-from linkforge.rl.config import BACKENDS, LIMBS, MODELS, TERRAINS
+from linkforge.rl.config import BACKENDS, LIMBS, MAX_ENVS, MAX_ITERATIONS, MODELS, TERRAINS
+
+CKPT_KEYS = ("env_cfg", "obs_dim", "critic_obs_dim", "num_actions", "actor_state_dict", "iter")
+
+
+def check_checkpoint(file: Path, what: str = "checkpoint") -> dict:
+    """A linkforge training checkpoint that rebuilds its actor, or one line naming the file."""
+    from linkforge.inputs import InputFileError, load_torch
+    from linkforge.rl.config import ConfigError, check_config_doc
+    from linkforge.rl.policy import actor_from_checkpoint
+
+    d = load_torch(file, what)
+    if not isinstance(d, dict):
+        raise InputFileError(f"{what} = {str(file)!r} is not a linkforge checkpoint (it holds {type(d).__name__})")
+    missing = [k for k in CKPT_KEYS if k not in d]
+    if missing:
+        raise InputFileError(f"{what} = {str(file)!r} is not a linkforge checkpoint: key {missing[0]!r} is missing")
+    try:
+        check_config_doc(d["env_cfg"])
+    except ConfigError as exc:
+        raise InputFileError(f"{what} = {str(file)!r} holds an invalid training config: {exc}") from None
+    try:
+        actor_from_checkpoint(d)
+    except Exception as exc:
+        raise InputFileError(f"{what} = {str(file)!r} holds an actor that does not load: "
+                             f"{type(exc).__name__}: {' '.join(str(exc).split())[:200]}") from None
+    return d
+
+
+def check_run_config(file: Path, what: str = "config") -> dict:
+    from linkforge.inputs import InputFileError, read_json
+    from linkforge.rl.config import ConfigError, check_config_doc
+
+    doc = read_json(file, what)
+    try:
+        check_config_doc(doc)
+    except ConfigError as exc:
+        raise InputFileError(f"{what} = {str(file)!r}: {exc}") from None
+    for sec in ("env", "train"):
+        if sec not in doc:
+            raise InputFileError(f"{what} = {str(file)!r} is not a training config: section {sec!r} is missing")
+    return doc
+
+
+def check_policy_source(path: Path, what: str = "policy") -> None:
+    """What `play`, `export-policy` and `bench --policy` accept (a run, a checkpoint, a policy
+    folder or a TorchScript file), read once before any work: a bad file is one line naming it."""
+    from linkforge.inputs import InputFileError, load_torchscript
+    from linkforge.rl.runner import latest_checkpoint
+
+    p = Path(path)
+    if not p.exists():
+        raise InputFileError(f"{what} = {str(p)!r} does not exist: give a run directory, a checkpoint or a policy folder")
+    if p.is_dir():
+        if (p / "policy.pt").exists():
+            load_torchscript(p / "policy.pt", what)
+            check_run_config(p / "config.json", f"{what} config")
+            return
+        ck = latest_checkpoint(p)
+        if ck is None:
+            raise InputFileError(f"run = {str(p)!r} holds no checkpoints/model_*.pt and no policy.pt")
+        check_checkpoint(ck, what)
+        return
+    if p.suffix != ".pt":
+        raise InputFileError(f"{what} = {str(p)!r} is not a .pt checkpoint or TorchScript file")
+    try:
+        load_torchscript(p, what)
+    except InputFileError:
+        check_checkpoint(p, what)
+        return
+    check_run_config(p.parent / "config.json", f"{what} config")
 
 
 def _num(v, fmt="{:.3g}"):
@@ -27,18 +98,21 @@ def _num(v, fmt="{:.3g}"):
 @click.option("--model", "model", type=click.Choice(MODELS), default="closed", show_default=True,
               help="closed: the true loop; open-chain: the loop cut into a serial chain (the paper's Isaac Gym model).")
 @click.option("--terrain", type=click.Choice(TERRAINS), default="flat", show_default=True)
-@click.option("--envs", type=int, default=None, help="Robots stepped together (default: the limb config's, sized for 2 cores).")
-@click.option("--iterations", type=int, default=None, help="Total PPO iterations of the run (default: the config's).")
+@click.option("--envs", type=Bounded("envs", 1, MAX_ENVS, integer=True), default=None,
+              help="Robots stepped together (default: the limb config's, sized for 2 cores).")
+@click.option("--iterations", type=Bounded("iterations", 1, MAX_ITERATIONS, integer=True), default=None,
+              help="Total PPO iterations of the run (default: the config's).")
 @click.option("--backend", type=click.Choice(BACKENDS), default="mujoco", show_default=True)
 @click.option("--device", default="cpu", show_default=True, help="cpu, or cuda / cuda:N with --backend warp.")
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=seed_type(), default=0, show_default=True)
 @click.option("--out", type=click.Path(path_type=Path), default=Path("runs/default"), show_default=True,
               help="Run directory (config.json, checkpoints/, tb/).")
 @click.option("--resume", is_flag=True, help="Continue the run in --out from its newest checkpoint.")
-@click.option("--save-interval", type=int, default=None, help="Checkpoint every N iterations.")
+@click.option("--save-interval", type=Bounded("save-interval", 1, MAX_ITERATIONS, integer=True), default=None,
+              help="Checkpoint every N iterations.")
 @click.option("--config", "config_path", type=click.Path(path_type=Path, dir_okay=False), default=None,
               help="A TOML file to use instead of the limb's configs/<limb>.toml.")
-@click.option("--threads", type=int, default=0, show_default=True,
+@click.option("--threads", type=Bounded("threads", 0, 4096, integer=True), default=0, show_default=True,
               help="CPU threads for physics and PPO (0: all cores). Use 1 per run when several runs share a machine.")
 @click.option("--init-from", "init_from", type=click.Path(path_type=Path), default=None,
               help="Start from a trained policy: a run, a checkpoint, or a policy folder with weights.pt "
@@ -60,14 +134,8 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
 
     from linkforge.rl.runner import train as run_train
 
-    if envs is not None and envs < 1:
-        raise LinkforgeError(f"envs = {envs} is invalid: must be an integer >= 1")
-    if iterations is not None and iterations < 1:
-        raise LinkforgeError(f"iterations = {iterations} is invalid: must be an integer >= 1")
-    if save_interval is not None and save_interval < 1:
-        raise LinkforgeError(f"save-interval = {save_interval} is invalid: must be an integer >= 1")
-    if resume and not (out / "config.json").exists():
-        raise LinkforgeError(f"run = {str(out)!r} does not exist or has no config.json: nothing to resume")
+    _check_train_inputs(limb, model, terrain, envs, iterations, backend, device, seed, out, resume, config_path,
+                        threads, init_from)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     console = Console(stderr=True)
     t0 = time.time()
@@ -102,8 +170,6 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
             live["obj"].start()
         live["obj"].update(table(st))
 
-    if threads < 0:
-        raise LinkforgeError(f"threads = {threads} is invalid: must be >= 0 (0: all cores)")
     overrides = {"train": {"save_interval": save_interval}} if save_interval else {}
     if threads:
         overrides["env"] = {"nthread": threads}
@@ -118,17 +184,90 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
                f"(mean reward {_num(stats.get('mean_reward'))}, {stats.get('unstable_total', 0)} unstable resets)")
 
 
+def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device, seed, out, resume, config_path,
+                        threads, init_from):
+    """Everything `train` reads or writes, checked before the robot is built."""
+    from linkforge.export.writer import check_output_dir, output_kind
+    from linkforge.rl.config import load_config
+    from linkforge.rl.runner import latest_checkpoint
+
+    check_device(device)
+    out_abs = check_output_dir(out, kinds=("run",), into=True)
+    if resume:
+        if init_from is not None:
+            raise LinkforgeError("init-from starts a new run: a resumed run continues from its own checkpoint")
+        if not (out / "config.json").exists():
+            raise LinkforgeError(f"run = {str(out)!r} does not exist or has no config.json: nothing to resume")
+        check_run_config(out / "config.json", "run config")
+        ck = latest_checkpoint(out)
+        if ck is None:
+            raise LinkforgeError(f"run = {str(out)!r} holds no checkpoints/model_*.pt: nothing to resume "
+                                 "(start it again without --resume)")
+        check_checkpoint(ck)
+        return
+    if out_abs.exists() and output_kind(out_abs) == "run" and latest_checkpoint(out) is not None:
+        raise LinkforgeError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
+    if init_from is not None:
+        p = Path(init_from)
+        if p.is_dir() and not (p / "weights.pt").exists() and latest_checkpoint(p) is None:
+            raise LinkforgeError(f"init-from = {str(p)!r} holds no weights.pt and no checkpoints/model_*.pt")
+        if p.is_dir() and (p / "weights.pt").exists():
+            from linkforge.inputs import load_torch
+
+            load_torch(p / "weights.pt", "init-from")
+        elif p.exists():
+            check_policy_source(p, "init-from")
+    over = {"env": {"model": model, "backend": backend, "device": device, "seed": int(seed)},
+            "terrain": {"kind": terrain}}
+    if envs is not None:
+        over["env"]["num_envs"] = int(envs)
+    if iterations is not None:
+        over["train"] = {"max_iterations": int(iterations)}
+    if threads:
+        over["env"]["nthread"] = threads
+    load_config(limb, over, path=config_path)  # the TOML's keys, types and ranges
+
+
+VIDEO_SUFFIXES = (".mp4",)
+
+
+def _check_video(video: Path, width: int, height: int, force: bool) -> None:
+    from linkforge.export.writer import MAX_NAME_BYTES
+
+    v = Path(video).expanduser().absolute()
+    if v.suffix.lower() not in VIDEO_SUFFIXES:
+        raise LinkforgeError(f"video = {str(video)!r} has no .mp4 extension: name the file *.mp4")
+    if len(v.name.encode()) > MAX_NAME_BYTES:
+        raise LinkforgeError(f"video name is {len(v.name.encode())} bytes long: it must be at most {MAX_NAME_BYTES}")
+    if v.is_dir():
+        raise LinkforgeError(f"video = {str(video)!r} is a directory")
+    if v.exists() and not force:
+        raise LinkforgeError(f"video = {str(video)!r} already exists: pass --force to replace it")
+    anc = v.parent
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if not anc.is_dir():
+        raise LinkforgeError(f"video = {str(video)!r} cannot be written: {str(anc)!r} is a file")
+    if not os.access(anc, os.W_OK | os.X_OK):
+        raise LinkforgeError(f"video = {str(video)!r} cannot be written: {str(anc)!r} is not writable")
+    for name, n in (("width", width), ("height", height)):
+        if n % 2:
+            raise LinkforgeError(f"{name} = {n} is invalid with --video: H.264 needs an even number of pixels")
+
+
 @click.command()
 @click.argument("run", type=click.Path(path_type=Path))
 @click.option("--video", type=click.Path(path_type=Path, dir_okay=False), default=None, help="Write an MP4 here.")
 @click.option("--terrain", type=click.Choice(TERRAINS), default=None, help="Default: the run's terrain.")
-@click.option("--seconds", type=float, default=10.0, show_default=True)
-@click.option("--command", "command", nargs=3, type=float, default=(0.8, 0.0, 0.0), show_default=True,
-              help="vx (m/s), vy (m/s), heading (rad).")
-@click.option("--envs", type=int, default=1, show_default=True, help="Robots to evaluate (the video shows the first).")
-@click.option("--width", type=int, default=640, show_default=True)
-@click.option("--height", type=int, default=480, show_default=True)
-def play(run, video, terrain, seconds, command, envs, width, height):
+@click.option("--seconds", type=Bounded("seconds", 0, 3600, lo_open=True, unit="s"), default=10.0, show_default=True)
+@click.option("--command", "command", nargs=3, type=Bounded("command", -10, 10), default=(0.8, 0.0, 0.0),
+              show_default=True, help="vx (m/s), vy (m/s), heading (rad).")
+@click.option("--envs", type=Bounded("envs", 1, 4096, integer=True), default=1, show_default=True,
+              help="Robots to evaluate (the video shows the first).")
+@click.option("--width", type=Bounded("width", 16, 4096, integer=True), default=640, show_default=True)
+@click.option("--height", type=Bounded("height", 16, 4096, integer=True), default=480, show_default=True)
+@click.option("--force", is_flag=True, help="Replace an existing video file.")
+def play(run, video, terrain, seconds, command, envs, width, height, force):
     """Run a trained policy (a run directory, a checkpoint or a shipped policy folder); optionally film it.
 
     \b
@@ -141,10 +280,9 @@ def play(run, video, terrain, seconds, command, envs, width, height):
         os.environ.setdefault("MUJOCO_GL", "osmesa")
     from linkforge.rl.play import play as run_play
 
-    if envs < 1:
-        raise LinkforgeError(f"envs = {envs} is invalid: must be an integer >= 1")
-    if not seconds > 0:
-        raise LinkforgeError(f"seconds = {seconds} is invalid: must be > 0")
+    if video is not None:
+        _check_video(video, width, height, force)
+    check_policy_source(run)
     res = run_play(run, video=video, terrain=terrain, seconds=seconds, command=tuple(command), envs=envs,
                    width=width, height=height)
     click.echo(f"{res['robots']} robot(s), {res['seconds']:.1f} s at command {tuple(command)}: forward speed "
@@ -165,6 +303,14 @@ def export_policy(run, onnx, out):
     Example:
       linkforge export-policy runs/bennett_flat --onnx
     """
+    from linkforge.export.writer import check_output_dir
+    from linkforge.rl.policy import _resolve
+
+    check_policy_source(run)
+    kind, _, _ = _resolve(Path(run))
+    if kind == "ckpt":
+        target = out if out is not None else (Path(run) if Path(run).is_dir() else Path(run).parent) / "exported"
+        check_output_dir(target, kinds=("export",), into=True, what="out")
     from linkforge.rl.export import export_policy as run_export
 
     written = run_export(run, out=out, onnx=onnx)

@@ -9,8 +9,6 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-import tomllib
-
 from linkforge.errors import LinkforgeError
 from linkforge.terrain import TerrainError, require_training
 from linkforge.terrain import names as terrain_names
@@ -180,30 +178,78 @@ def limb_file(limb: str) -> Path:
     return CONFIG_DIR / f"{limb}.toml"
 
 
+# keys a run adds to its config.json (never set by a user's TOML)
+RUN_KEYS = {"env": {"init_from": "", "robot_sha256": ""}}
+MAX_ENVS = 65536  # robots stepped together: 2**16 (the paper's GPU runs use 4096)
+MAX_SEED = 2**32 - 1  # numpy's legacy seeding range, which torch and the terrain generators accept
+MAX_ITERATIONS = 10**7
+
+
+def schema() -> dict:
+    """The config's schema: DEFAULTS' keys and value types, plus the keys a run records."""
+    return merge(DEFAULTS, RUN_KEYS)
+
+
+def check_config_doc(doc: dict, where: str = "config") -> None:
+    """A TOML (or config.json) document: known keys only, each of the expected type, and no terrain
+    kind that the command line would then silently replace."""
+    from linkforge.inputs import SchemaError, check_schema
+
+    try:
+        check_schema(doc, schema(), error=ConfigError)
+    except SchemaError as exc:  # pragma: no cover - error=ConfigError
+        raise ConfigError(str(exc)) from None
+    kind = (doc.get("terrain") or {}).get("kind")
+    if kind is not None and kind not in TERRAINS:
+        raise ConfigError(f"terrain.kind = {kind!r} is unknown: choose one of {', '.join(TERRAINS)}")
+
+
 def load_config(limb: str = "bennett", overrides: dict | None = None, path: Path | None = None) -> dict:
     """Defaults <- configs/<limb>.toml (or `path`) <- overrides, validated."""
+    from linkforge.inputs import InputFileError, read_toml
+
     if limb not in LIMBS:
         raise ConfigError(f"limb = {limb!r} is unknown: choose one of {', '.join(LIMBS)}")
     cfg = copy.deepcopy(DEFAULTS)
     f = Path(path) if path is not None else limb_file(limb)
-    if f.exists():
-        with open(f, "rb") as fh:
-            try:
-                cfg = merge(cfg, tomllib.load(fh))
-            except tomllib.TOMLDecodeError as exc:
-                raise ConfigError(f"config file {f} is not valid TOML: {exc}") from exc
-    elif path is not None:
-        raise ConfigError(f"config = {str(f)!r} does not exist")
+    if f.exists() or path is not None:
+        try:
+            doc = read_toml(f, "config")
+        except InputFileError as exc:
+            raise ConfigError(str(exc)) from None
+        try:
+            check_config_doc(doc)
+        except ConfigError as exc:
+            raise ConfigError(f"config {str(f)!r}: {exc}") from None
+        cfg = merge(cfg, doc)
     cfg["env"]["limb"] = limb
     cfg = merge(cfg, overrides or {})
     validate(cfg)
     return cfg
 
 
+def _int_in(name: str, v, lo: int, hi: int) -> None:
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise ConfigError(f"{name} = {v!r} is invalid: it must be an integer in [{lo}, {hi}]")
+
+
+def _positive(name: str, v) -> None:
+    import math
+
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+        raise ConfigError(f"{name} = {v!r} is invalid: it must be a finite number > 0")
+
+
 def validate(cfg: dict) -> None:
+    from linkforge.inputs import check_schema
+
     unknown = set(cfg) - set(DEFAULTS)
     if unknown:
-        raise ConfigError(f"config section = {sorted(unknown)[0]!r} is unknown: valid sections are {', '.join(DEFAULTS)}")
+        from linkforge.inputs import nearest
+
+        k = sorted(unknown)[0]
+        raise ConfigError(f"config section = {k!r} is unknown: {nearest(k, DEFAULTS)}")
+    check_schema(cfg, schema(), error=ConfigError)
     e = cfg["env"]
     if e["limb"] not in LIMBS:
         raise ConfigError(f"limb = {e['limb']!r} is unknown: choose one of {', '.join(LIMBS)}")
@@ -214,20 +260,40 @@ def validate(cfg: dict) -> None:
     if e["backend"] == "mujoco" and not str(e["device"]).startswith("cpu"):
         raise ConfigError(f"device = {e['device']!r} is invalid for backend mujoco: it steps on the CPU "
                           "(use --device cpu, or --backend warp --device cuda)")
-    if not isinstance(e["num_envs"], int) or e["num_envs"] < 1:
-        raise ConfigError(f"envs = {e['num_envs']!r} is invalid: must be an integer >= 1")
+    _int_in("envs", e["num_envs"], 1, MAX_ENVS)
+    _int_in("seed", e["seed"], 0, MAX_SEED)
+    _int_in("env.nthread", e["nthread"], 0, 4096)
+    _int_in("env.torch_threads", e["torch_threads"], 0, 4096)
+    _positive("env.episode_length_s", e["episode_length_s"])
     if cfg["terrain"]["kind"] != "custom":  # custom: a Terrain handed to the env
         try:
             require_training(cfg["terrain"]["kind"])
         except TerrainError as exc:
             raise ConfigError(str(exc)) from exc
+    tr = cfg["terrain"]
+    _int_in("terrain.levels", tr["levels"], 1, 1000)
+    _int_in("terrain.columns", tr["columns"], 1, 1000)
+    _int_in("terrain.seed", tr["seed"], 0, MAX_SEED)
+    for k in ("tile_size", "horizontal_scale"):
+        _positive(f"terrain.{k}", tr[k])
+    if tr["levels"] * tr["columns"] * (tr["tile_size"] / tr["horizontal_scale"]) ** 2 > 2e8:
+        raise ConfigError(f"terrain = {tr['levels']} x {tr['columns']} tiles of {tr['tile_size']} m at "
+                          f"{tr['horizontal_scale']} m is too large: at most 2e8 height samples")
     s = cfg["sim"]
-    if not s["dt"] > 0 or int(s["decimation"]) < 1 or int(s["substeps"]) < 1:
-        raise ConfigError(f"sim dt = {s['dt']!r}, decimation = {s['decimation']!r}, substeps = {s['substeps']!r} "
-                          "are invalid: need dt > 0 and integers >= 1")
+    _positive("sim.dt", s["dt"])
+    _int_in("sim.decimation", s["decimation"], 1, 1000)
+    _int_in("sim.substeps", s["substeps"], 1, 1000)
     for k in cfg["rewards"]["scales"]:
         if k not in DEFAULTS["rewards"]["scales"]:
             raise ConfigError(f"reward = {k!r} is unknown: valid terms are {', '.join(DEFAULTS['rewards']['scales'])}")
     t = cfg["train"]
-    if int(t["num_steps_per_env"]) < 1 or int(t["save_interval"]) < 1:
-        raise ConfigError("train num_steps_per_env and save_interval must be integers >= 1")
+    _int_in("train.num_steps_per_env", t["num_steps_per_env"], 1, 100000)
+    _int_in("train.save_interval", t["save_interval"], 1, MAX_ITERATIONS)
+    _int_in("train.max_iterations", t["max_iterations"], 1, MAX_ITERATIONS)
+    a = t["algorithm"]
+    _positive("train.algorithm.learning_rate", a["learning_rate"])
+    _int_in("train.algorithm.num_learning_epochs", a["num_learning_epochs"], 1, 1000)
+    _int_in("train.algorithm.num_mini_batches", a["num_mini_batches"], 1, 100000)
+    if e["num_envs"] * t["num_steps_per_env"] < a["num_mini_batches"]:
+        raise ConfigError(f"train.algorithm.num_mini_batches = {a['num_mini_batches']} is invalid: it must be <= "
+                          f"envs x num_steps_per_env = {e['num_envs'] * t['num_steps_per_env']}")

@@ -32,7 +32,7 @@ class FFmpegWriter:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         self.path = path
-        self.tmp = path.with_name(path.stem + ".part" + path.suffix)
+        self.tmp = path.with_name(f".{path.stem}.linkforge-part-{os.getpid()}{path.suffix}")
         self.proc = subprocess.Popen(
             [exe, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{width}x{height}",
              "-r", f"{fps:g}", "-i", "-", "-an", "-vcodec", "libx264", "-pix_fmt", "yuv420p", "-movflags",
@@ -40,14 +40,33 @@ class FFmpegWriter:
             stdin=subprocess.PIPE, stderr=subprocess.PIPE)
 
     def write(self, frame) -> None:
-        self.proc.stdin.write(frame.tobytes())
+        try:
+            self.proc.stdin.write(frame.tobytes())
+        except OSError:  # ffmpeg exited (it refused the size or the file): say why
+            self.abort()
+            raise VideoError(f"ffmpeg failed writing {self.path}: {self.error}") from None
 
     def close(self) -> None:
-        self.proc.stdin.close()
-        err = self.proc.stderr.read().decode(errors="replace")
+        try:
+            self.proc.stdin.close()
+        except OSError:
+            pass
+        self.error = self.proc.stderr.read().decode(errors="replace").strip()[:200]
         if self.proc.wait() != 0:
-            raise VideoError(f"ffmpeg failed writing {self.path}: {err.strip()[:200]}")
+            self.tmp.unlink(missing_ok=True)
+            raise VideoError(f"ffmpeg failed writing {self.path}: {' '.join(self.error.split())}")
         os.replace(self.tmp, self.path)
+
+    def abort(self) -> None:
+        """Stop ffmpeg and remove the partial file."""
+        try:
+            self.proc.stdin.close()
+        except OSError:
+            pass
+        self.proc.kill()
+        self.proc.wait()
+        self.error = " ".join(self.proc.stderr.read().decode(errors="replace").split())[:200] or "it exited"
+        self.tmp.unlink(missing_ok=True)
 
 
 def play(run, video=None, terrain=None, seconds: float = 10.0, command=(0.8, 0.0, 0.0), envs: int = 1,
@@ -93,9 +112,6 @@ def play(run, video=None, terrain=None, seconds: float = 10.0, command=(0.8, 0.0
         if renderer is not None:
             renderer.close()
         if writer is not None:
-            try:
-                writer.close()
-            except VideoError:
-                pass
+            writer.abort()  # interrupted or failed: no partial video
         env.close()
     return res

@@ -267,8 +267,6 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
 
             load_weights(init_from)  # refuse a bad source before the run directory exists
             cfg["env"]["init_from"] = str(init_from)  # recorded with the run (and its shipped policy)
-        out.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
     if iterations is not None:
         cfg["train"]["max_iterations"] = int(iterations)
     if world > 1:
@@ -279,6 +277,10 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         # one thread per run on a shared machine: no thread pools spinning against each other
         torch.set_num_threads(int(cfg["env"]["nthread"]))
     env = LinkforgeEnv(cfg, cache_dir=cache_dir)
+    out.mkdir(parents=True, exist_ok=True)  # the run directory appears only once the robot is built
+    if resume:  # a kill while checkpointing leaves model_N.pt.tmp<pid>; the complete ones stay
+        for stale in (out / "checkpoints").glob("model_*.pt.tmp*"):
+            stale.unlink(missing_ok=True)
     sha = _record_robot(env, out)
     if not resume:
         cfg["env"]["robot_sha256"] = sha

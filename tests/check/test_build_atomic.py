@@ -46,7 +46,11 @@ def test_killed_midway_leaves_no_directory(tmp_path, sig):
         assert left == [], left  # KeyboardInterrupt cleans the temporary directory up
     else:
         # SIGKILL cannot be caught: only hidden temporary siblings may remain, never `out`
-        assert all(n.startswith(".robot.tmp-") for n in left), left
+        assert all(n.startswith(".robot.linkforge-staging-") for n in left), left
+        # and the next build removes them
+        r = subprocess.run(_cmd(out), capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        assert _leftovers(tmp_path, "robot") == ["robot"]
 
 
 def test_refused_build_leaves_nothing(tmp_path):
@@ -60,15 +64,29 @@ def test_refused_build_leaves_nothing(tmp_path):
 
 def test_existing_directory_needs_force(tmp_path):
     out = tmp_path / "robot"
-    out.mkdir()
-    (out / "keep.txt").write_text("user data")
+    r = subprocess.run(_cmd(out), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    (out / "extra.txt").write_text("inside a build: replaced with it")
     r = subprocess.run(_cmd(out), capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "--force" in r.stderr
-    assert sorted(os.listdir(out)) == ["keep.txt"]
+    assert (out / "extra.txt").exists()
     t0 = time.time()
     r = subprocess.run(_cmd(out, "--force"), capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
-    assert not (out / "keep.txt").exists()
+    assert not (out / "extra.txt").exists()
     assert (out / "mjcf" / "robot.xml").is_file() and (out / "open_chain" / "mapping.json").is_file()
     assert (out / "manifest.json").stat().st_mtime >= t0 - 1
     assert _leftovers(tmp_path, "robot") == ["robot"]
+
+
+def test_force_never_replaces_a_users_directory(tmp_path):
+    """--force replaces only a linkforge output: a folder of the user's is refused, even the cwd."""
+    user = tmp_path / "mine"
+    user.mkdir()
+    (user / "keep.txt").write_text("user data")
+    for cwd, out in ((tmp_path, user), (user, ".")):
+        r = subprocess.run(_cmd(out, "--force"), capture_output=True, text=True, timeout=120, cwd=cwd)
+        assert r.returncode == 2, r.stderr
+        assert len(r.stderr.splitlines()) == 1 and "did not write" in r.stderr
+        assert sorted(os.listdir(user)) == ["keep.txt"] and (user / "keep.txt").read_text() == "user data"
+    assert sorted(os.listdir(tmp_path)) == ["mine"]
