@@ -361,13 +361,14 @@ def _check_cache_dir(path: Path) -> None:
     p = Path(path).expanduser().absolute()
     if p.exists() and not p.is_dir():
         raise LinkforgeError(f"cache-dir = {str(p)!r} is a file, not a directory")
-    anc = p
-    while not anc.exists() and anc != anc.parent:
-        anc = anc.parent
+    from linkforge.export.writer import nearest_existing, unwritable
+
+    anc = nearest_existing(p)
     if not anc.is_dir():
         raise LinkforgeError(f"cache-dir = {str(p)!r} cannot be created: {str(anc)!r} is a file")
-    if not os.access(anc, os.W_OK | os.X_OK):
-        raise LinkforgeError(f"cache-dir = {str(p)!r} cannot be written: {str(anc)!r} is not writable")
+    why = unwritable(anc)
+    if why:
+        raise LinkforgeError(f"cache-dir = {str(p)!r} cannot be written: {str(anc)!r} is not writable ({why})")
 
 
 def _part_settings(bed: str):

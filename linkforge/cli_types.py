@@ -48,7 +48,7 @@ class Bounded(click.ParamType):
         if self.hi is not None:
             bad |= v >= self.hi if self.hi_open else v > self.hi
         if bad:
-            self.fail(f"{self.param} = {value!r} is invalid: it must be {self.valid()}", param, ctx)
+            self.fail(f"{self.param} = {value} is invalid: it must be {self.valid()}", param, ctx)
         return v
 
 

@@ -122,8 +122,9 @@ def check_output_dir(out: Path, force: bool = False, kinds=None, what: str = "ou
                 if cwd == out or out in cwd.parents:
                     raise OutputExistsError(f"{label} is the current directory or holds it: refusing to replace it; "
                                             "run from elsewhere")
-        if not os.access(out, os.W_OK | os.X_OK):
-            raise OutputPathError(f"{label} is not writable")
+        why = unwritable(out)
+        if why:
+            raise OutputPathError(f"{label} is not writable ({why})")
     anc = out.parent
     while not anc.exists():
         if anc.is_symlink() or anc == anc.parent:
@@ -131,9 +132,29 @@ def check_output_dir(out: Path, force: bool = False, kinds=None, what: str = "ou
         anc = anc.parent
     if anc.exists() and not anc.is_dir():
         raise OutputPathError(f"{label} cannot be created: {str(anc)!r} is a file, not a directory")
-    if not os.access(anc, os.W_OK | os.X_OK):
-        raise OutputPathError(f"{label} cannot be written: {str(anc)!r} is not writable")
+    why = unwritable(anc)
+    if why:
+        raise OutputPathError(f"{label} cannot be written: {str(anc)!r} is not writable ({why})")
     return out
+
+
+def unwritable(folder: Path) -> str | None:
+    """Why nothing can be created in `folder`, or None: a real probe (a folder made and removed),
+    since permission bits do not tell for root, read-only mounts or /sys."""
+    try:
+        probe = tempfile.mkdtemp(prefix=f".{STAGING}-probe-", dir=folder)
+    except OSError as exc:
+        return exc.strerror or type(exc).__name__
+    os.rmdir(probe)
+    return None
+
+
+def nearest_existing(path: Path) -> Path:
+    """The path itself or its nearest existing ancestor."""
+    anc = Path(path).absolute()
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    return anc
 
 
 def _pid_alive(pid: int) -> bool:

@@ -208,15 +208,9 @@ def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device,
     if out_abs.exists() and output_kind(out_abs) == "run" and latest_checkpoint(out) is not None:
         raise LinkforgeError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
     if init_from is not None:
-        p = Path(init_from)
-        if p.is_dir() and not (p / "weights.pt").exists() and latest_checkpoint(p) is None:
-            raise LinkforgeError(f"init-from = {str(p)!r} holds no weights.pt and no checkpoints/model_*.pt")
-        if p.is_dir() and (p / "weights.pt").exists():
-            from linkforge.inputs import load_torch
+        from linkforge.rl.warmstart import load_weights
 
-            load_torch(p / "weights.pt", "init-from")
-        elif p.exists():
-            check_policy_source(p, "init-from")
+        load_weights(init_from)  # a missing, corrupted or TorchScript source is one line
     over = {"env": {"model": model, "backend": backend, "device": device, "seed": int(seed)},
             "terrain": {"kind": terrain}}
     if envs is not None:
@@ -232,7 +226,7 @@ VIDEO_SUFFIXES = (".mp4",)
 
 
 def _check_video(video: Path, width: int, height: int, force: bool) -> None:
-    from linkforge.export.writer import MAX_NAME_BYTES
+    from linkforge.export.writer import MAX_NAME_BYTES, nearest_existing, unwritable
 
     v = Path(video).expanduser().absolute()
     if v.suffix.lower() not in VIDEO_SUFFIXES:
@@ -243,13 +237,12 @@ def _check_video(video: Path, width: int, height: int, force: bool) -> None:
         raise LinkforgeError(f"video = {str(video)!r} is a directory")
     if v.exists() and not force:
         raise LinkforgeError(f"video = {str(video)!r} already exists: pass --force to replace it")
-    anc = v.parent
-    while not anc.exists() and anc != anc.parent:
-        anc = anc.parent
+    anc = nearest_existing(v.parent)
     if not anc.is_dir():
         raise LinkforgeError(f"video = {str(video)!r} cannot be written: {str(anc)!r} is a file")
-    if not os.access(anc, os.W_OK | os.X_OK):
-        raise LinkforgeError(f"video = {str(video)!r} cannot be written: {str(anc)!r} is not writable")
+    why = unwritable(anc)
+    if why:
+        raise LinkforgeError(f"video = {str(video)!r} cannot be written: {str(anc)!r} is not writable ({why})")
     for name, n in (("width", width), ("height", height)):
         if n % 2:
             raise LinkforgeError(f"{name} = {n} is invalid with --video: H.264 needs an even number of pixels")

@@ -1,0 +1,26 @@
+"""Every bad input listed under "Why" in issue 16 gives exit 2 and one `linkforge:` line, no
+traceback, and leaves every file it was not asked to write unchanged (tests/fuzz/cases.py)."""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.fuzz.cases import CASES, prepare, restore_permissions, snapshot, verdict
+from tests.fuzz.conftest import invoke
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, id=c.name, marks=[pytest.mark.slow] if c.slow else [])
+                                  for c in CASES])
+def test_issue16_case(case, tmp_path, fixtures):
+    if case.skip_if is not None and (why := case.skip_if()):
+        pytest.skip(why)
+    ws = tmp_path / "ws"
+    ws.mkdir()
+    try:
+        args, cwd = prepare(case, ws, fixtures)
+        before = snapshot(ws)
+        rc, out, err = invoke(args, cwd)
+        problem = verdict(case, ws, before, rc, out, err)
+    finally:
+        restore_permissions(ws)
+    assert problem is None, f"{case.name}: {problem}\nstderr: {err[-2000:]}"
