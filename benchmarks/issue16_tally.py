@@ -5,6 +5,7 @@ no file of the user's touched (the cases live in tests/fuzz/cases.py).
     .venv/bin/python benchmarks/issue16_tally.py [--quick] [--json out.json]
 
 --quick leaves out the cases that need a training run or a full build (marked slow).
+--against DIR runs another checkout's linkforge (e.g. /work/main) on the same cases: the baseline.
 """
 
 from __future__ import annotations
@@ -22,9 +23,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from tests.fuzz.cases import CASES, Fixtures, prepare, restore_permissions, snapshot, verdict  # noqa: E402
 
+AGAINST: list[str] = []
+
 
 def invoke(args, cwd):
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "osmesa"))
+    if AGAINST:
+        env["PYTHONPATH"] = AGAINST[0]
     r = subprocess.run([sys.executable, "-m", "linkforge.cli", *map(str, args)], cwd=cwd, env=env,
                        capture_output=True, text=True, timeout=600)
     return r.returncode, r.stdout, r.stderr
@@ -34,7 +39,10 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--json", type=Path, default=None)
+    ap.add_argument("--against", type=Path, default=None)
     a = ap.parse_args()
+    if a.against:
+        AGAINST.append(str(a.against.absolute()))
     rows = []
     with tempfile.TemporaryDirectory(prefix="lf-issue16-") as tmp:
         tmp = Path(tmp)

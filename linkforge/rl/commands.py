@@ -192,6 +192,8 @@ def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device,
     from linkforge.rl.runner import latest_checkpoint
 
     check_device(device)
+    if resume and (out / "config.json").is_file():
+        check_run_config(out / "config.json", "run config")  # a broken config.json is named as such
     out_abs = check_output_dir(out, kinds=("run",), into=True)
     if resume:
         if init_from is not None:
