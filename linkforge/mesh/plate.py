@@ -14,6 +14,7 @@ import trimesh
 from linkforge.mesh.errors import PlateError
 
 MM = 1000.0
+MIN_GAP = 0.002  # m between parts on a plate: touching parts would print (and mesh) as one
 
 
 @dataclass
@@ -191,7 +192,11 @@ def _diagonal(items, bx, by, gap):
 
 
 def layout(meshes: dict[str, trimesh.Trimesh], bed=(0.25, 0.25), spacing: float = 0.005) -> list[list[Placement]]:
-    """Plates (lists of placements) holding every mesh once, inside the bed (metres given)."""
+    """Plates (lists of placements) holding every mesh once, inside the bed (metres given), parts at
+    least `spacing` (>= MIN_GAP) apart so that a slicer keeps them separate."""
+    if not spacing >= MIN_GAP:
+        raise PlateError(f"plate spacing = {spacing * MM:g} mm is invalid: parts on a plate need a gap of at least "
+                         f"{MIN_GAP * MM:g} mm")
     bx, by = bed[0] * MM, bed[1] * MM
     gap = spacing * MM
     flat, diag, seen = [], [], {}
@@ -215,10 +220,20 @@ def layout(meshes: dict[str, trimesh.Trimesh], bed=(0.25, 0.25), spacing: float 
 
 
 def plate_mesh(meshes: dict[str, trimesh.Trimesh], plate: list[Placement]) -> trimesh.Trimesh:
+    """The plate's parts in one mesh (mm), each as the float32 STL file will hold it.
+
+    A part turned onto the bed diagonal gets new coordinates, and a boolean's nanometre-apart
+    vertices that were distinct at the part's own origin can merge in float32 there: each placed
+    part is quantised and cleaned again (linkforge.mesh.clean.stl_safe), so the plate read back is
+    watertight. Parts lie >= MIN_GAP apart (layout), so none share a vertex after the merge.
+    """
+    from linkforge.mesh.clean import stl_safe
+
     parts = []
     for p in plate:
         m = meshes[p.name].copy()
         m.apply_transform(p.transform)
+        m = stl_safe(m.apply_scale(1.0 / MM), p.name).apply_scale(MM)  # stl_safe quantises metres x 1000
         parts.append(m)
     return trimesh.util.concatenate(parts)
 

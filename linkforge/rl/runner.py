@@ -278,9 +278,9 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         torch.set_num_threads(int(cfg["env"]["nthread"]))
     env = LinkforgeEnv(cfg, cache_dir=cache_dir)
     out.mkdir(parents=True, exist_ok=True)  # the run directory appears only once the robot is built
-    if resume:  # a kill while checkpointing leaves model_N.pt.tmp<pid>; the complete ones stay
-        for stale in (out / "checkpoints").glob("model_*.pt.tmp*"):
-            stale.unlink(missing_ok=True)
+    # a kill while writing leaves model_N.pt.tmp<pid> (or config.json.tmp<pid>); the complete files stay
+    for stale in [*out.glob("*.tmp[0-9]*"), *(out / "checkpoints").glob("model_*.pt.tmp[0-9]*")]:
+        stale.unlink(missing_ok=True)
     sha = _record_robot(env, out)
     if not resume:
         cfg["env"]["robot_sha256"] = sha
