@@ -72,15 +72,19 @@ OUTPUT_MANIFESTS = {
 }
 
 
-def output_kind(path: Path) -> str | None:
-    """Which linkforge command wrote this directory (by its manifest), or None."""
+def output_kinds(path: Path) -> set[str]:
+    """Which linkforge outputs this directory is, by their manifests (an exported policy also holds a
+    run's config.json): empty when linkforge did not write it."""
     path = Path(path)
     if not path.is_dir():
-        return None
-    for kind, (_, ok) in OUTPUT_MANIFESTS.items():
-        if ok(path):
-            return kind
-    return None
+        return set()
+    return {kind for kind, (_, ok) in OUTPUT_MANIFESTS.items() if ok(path)}
+
+
+def output_kind(path: Path) -> str | None:
+    """The first kind of output_kinds (build, run, benchmark, study, export), or None."""
+    kinds = output_kinds(path)
+    return next((k for k in OUTPUT_MANIFESTS if k in kinds), None)
 
 
 def _is_empty_dir(path: Path) -> bool:
@@ -109,9 +113,8 @@ def check_output_dir(out: Path, force: bool = False, kinds=None, what: str = "ou
         if not out.is_dir():
             raise OutputPathError(f"{label} is a file, not a directory: choose another {what}")
         if not _is_empty_dir(out):
-            kind = output_kind(out)
             names = f"linkforge {kinds[0]}" if len(kinds) == 1 else "linkforge"
-            if kind not in kinds:
+            if not output_kinds(out) & set(kinds):
                 raise OutputExistsError(
                     f"{label} already exists and holds files linkforge did not write (no {names} manifest): "
                     f"refusing to touch it; choose a new or empty directory")

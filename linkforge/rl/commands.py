@@ -173,10 +173,15 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
     overrides = {"train": {"save_interval": save_interval}} if save_interval else {}
     if threads:
         overrides["env"] = {"nthread": threads}
+    from linkforge.inputs import mujoco_log_to
+
+    absolute = [None if p is None else Path(p).absolute() for p in (out, config_path, init_from)]
     try:
-        stats = run_train(limb=limb, model=model, terrain=terrain, envs=envs, iterations=iterations, backend=backend,
-                          device=device, seed=seed, out=out, resume=resume, overrides=overrides, callback=cb,
-                          on_start=on_start, config_path=config_path, init_from=init_from)
+        with mujoco_log_to(absolute[0]):  # MuJoCo's warnings log goes into the run, not the cwd
+            stats = run_train(limb=limb, model=model, terrain=terrain, envs=envs, iterations=iterations,
+                              backend=backend, device=device, seed=seed, out=absolute[0], resume=resume,
+                              overrides=overrides, callback=cb, on_start=on_start, config_path=absolute[1],
+                              init_from=absolute[2])
     finally:
         if live["obj"] is not None:
             live["obj"].stop()
@@ -187,7 +192,7 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
 def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device, seed, out, resume, config_path,
                         threads, init_from):
     """Everything `train` reads or writes, checked before the robot is built."""
-    from linkforge.export.writer import check_output_dir, output_kind
+    from linkforge.export.writer import check_output_dir, output_kinds
     from linkforge.rl.config import load_config
     from linkforge.rl.runner import latest_checkpoint
 
@@ -195,6 +200,8 @@ def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device,
     if resume and (out / "config.json").is_file():
         check_run_config(out / "config.json", "run config")  # a broken config.json is named as such
     out_abs = check_output_dir(out, kinds=("run",), into=True)
+    if "export" in output_kinds(out_abs):
+        raise LinkforgeError(f"out = {str(out)!r} is an exported policy, not a run: choose another --out")
     if resume:
         if init_from is not None:
             raise LinkforgeError("init-from starts a new run: a resumed run continues from its own checkpoint")
@@ -207,7 +214,7 @@ def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device,
                                  "(start it again without --resume)")
         check_checkpoint(ck)
         return
-    if out_abs.exists() and output_kind(out_abs) == "run" and latest_checkpoint(out) is not None:
+    if out_abs.exists() and latest_checkpoint(out) is not None:
         raise LinkforgeError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
     if init_from is not None:
         from linkforge.rl.warmstart import load_weights
@@ -278,8 +285,12 @@ def play(run, video, terrain, seconds, command, envs, width, height, force):
     if video is not None:
         _check_video(video, width, height, force)
     check_policy_source(run)
-    res = run_play(run, video=video, terrain=terrain, seconds=seconds, command=tuple(command), envs=envs,
-                   width=width, height=height)
+    from linkforge.inputs import mujoco_log_to
+
+    with mujoco_log_to(None):
+        res = run_play(Path(run).absolute(), video=None if video is None else Path(video).absolute(),
+                       terrain=terrain, seconds=seconds, command=tuple(command), envs=envs, width=width,
+                       height=height)
     click.echo(f"{res['robots']} robot(s), {res['seconds']:.1f} s at command {tuple(command)}: forward speed "
                f"{res['mean_forward_speed']:.3f} m/s, lateral {res['mean_lateral_speed']:.3f} m/s, falls "
                f"{res['falls']}, energy {res['energy_J']:.1f} J per robot"
@@ -308,6 +319,28 @@ def export_policy(run, onnx, out):
         check_output_dir(target, kinds=("export",), into=True, what="out")
     from linkforge.rl.export import export_policy as run_export
 
-    written = run_export(run, out=out, onnx=onnx)
-    for p in written:
+    target = out if out is not None else (Path(run) if Path(run).is_dir() else Path(run).parent) / "exported"
+    for p in _export_staged(lambda tmp: run_export(run, out=tmp, onnx=onnx), Path(target)):
         click.echo(str(p))
+
+
+def _export_staged(export, target: Path) -> list[Path]:
+    """Export into a staging folder, then move it into place: a new folder appears complete or not at
+    all; an existing export gets each file replaced, its marker policy.json last."""
+    import shutil
+
+    from linkforge.export.writer import atomic_output_dir, clean_stale_staging, staging_dir
+
+    if not target.exists():
+        with atomic_output_dir(target, kinds=("export",)) as tmp:
+            names = [p.name for p in export(tmp)]
+        return [target / n for n in names]
+    clean_stale_staging(target)
+    tmp = staging_dir(target)
+    try:
+        names = [p.name for p in export(tmp)]
+        for n in sorted(names, key=lambda n: n == "policy.json"):
+            os.replace(tmp / n, target / n)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return [target / n for n in names]

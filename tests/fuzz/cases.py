@@ -181,6 +181,21 @@ def _ckpt_tmp_setup(ws, fx):
     return ["train", "--resume", "--iterations", "3", "--threads", "1", "--quiet", "--out", str(r)], ws
 
 
+def _export_twice(ws, fx):
+    r = _copy(fx.run(), ws / "r")
+    rc, _, err = fx.invoke(["export-policy", str(r)], ws)
+    assert rc == 0, err
+    (r / "exported" / "README.txt").write_text("the user's note")
+    return ["export-policy", str(r)], ws
+
+
+def _export_ok(ws, out, err):
+    ex = ws / "r" / "exported"
+    assert (ex / "README.txt").read_text() == "the user's note"  # a file linkforge did not write stays
+    assert {"policy.pt", "policy.json", "config.json", "weights.pt"} <= {p.name for p in ex.iterdir()}
+    assert not [p for p in (ws / "r").iterdir() if "staging" in p.name]
+
+
 CASES: list[Case] = [
     # ---- user data lost
     Case("build --out . --force in a user's folder", "data loss",
@@ -322,6 +337,8 @@ CASES: list[Case] = [
          one_line=False),
     Case("checkpoint temp files are removed on resume", "partial", _ckpt_tmp_setup, code=0,
          check=_ckpt_tmp_removed, changes=("r",), one_line=False, slow=True),
+    Case("export-policy twice: the second replaces its own export in place", "partial", _export_twice, code=0,
+         check=_export_ok, changes=("r",), one_line=False, slow=True),
     Case("train that fails leaves no run directory", "partial",
          lambda ws, fx: (["train", "--config", str(_toml(ws, "[env]\nnum_envs = 0\n")), "--out", str(ws / "r")], ws),
          needle="envs = 0", check=_no_dir("r")),

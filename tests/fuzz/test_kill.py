@@ -23,12 +23,17 @@ def _linkforge(*args, cwd=None):
     return [sys.executable, "-m", "linkforge.cli", *map(str, args)]
 
 
-def _kill_after(cmd, delay: float, sig, env, cwd):
+def _kill_at(cmd, marker: str, nth: int, extra: float, sig, env, cwd, stream="stdout"):
+    """Start cmd, wait for the nth line holding `marker` on `stream`, sleep `extra` s, send sig."""
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=cwd)
-    try:
-        p.wait(timeout=delay)
-    except subprocess.TimeoutExpired:
-        p.send_signal(sig)
+    seen = 0
+    for line in getattr(p, stream):
+        if marker in line:
+            seen += 1
+            if seen == nth:
+                time.sleep(extra)
+                p.send_signal(sig)
+                break
     out, err = p.communicate(timeout=300)
     return p.returncode, out, err
 
@@ -45,24 +50,25 @@ def _build_ok(out: Path) -> None:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
-@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("seed", [0, 1])
 def test_killed_build_leaves_nothing_partial(tmp_path, env, sig, seed):
     out = tmp_path / "robot"
-    delay = random.Random(seed).uniform(0.5, 4.0)  # import, meshing, writing: a build takes ~3-5 s here
-    rc, _, err = _kill_after(_linkforge("build", "--out", out), delay, sig, env, tmp_path)
+    rng = random.Random(seed)
+    # a random progress line of the build (meshing, assembling, writing each format), then a random wait
+    nth, extra = rng.randint(1, 3), rng.uniform(0.0, 0.2)
+    args = ["build", "--formats", "mjcf,open-chain,urdf", "--out", out]
+    rc, _, err = _kill_at(_linkforge(*args), "  ", nth, extra, sig, env, tmp_path)
     names = sorted(p.name for p in tmp_path.iterdir() if p.name != "cache")
-    if rc == 0:
-        _build_ok(out)
+    assert rc != 0, "the build finished before the kill"
+    assert not out.exists(), names
+    if sig == signal.SIGTERM:
+        assert rc == 143, (rc, err)
+        assert names == [], names  # cleaned up on the way out
+        assert err.strip() == "linkforge: terminated", err
     else:
-        assert not out.exists(), names
-        if sig == signal.SIGTERM:
-            assert rc in (143, -15), (rc, err)
-            assert names == [], names  # cleaned up on the way out
-            assert err.strip() in ("", "linkforge: terminated"), err
-        else:
-            assert all(n.startswith(".robot.linkforge-staging-") for n in names), names
+        assert all(n.startswith(".robot.linkforge-staging-") for n in names), names
     # the next build succeeds and leaves exactly its output
-    r = subprocess.run(_linkforge("build", "--out", out, *(["--force"] if out.exists() else [])),
+    r = subprocess.run(_linkforge(*args),
                        capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300)
     assert r.returncode == 0, r.stderr
     _build_ok(out)
@@ -79,29 +85,37 @@ def _loadable_checkpoints(run: Path) -> list[int]:
     return its
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
-@pytest.mark.parametrize("seed", [0, 1])
-def test_killed_training_resumes(tmp_path, env, sig, seed):
+@pytest.fixture(scope="module")
+def warm_cache(tmp_path_factory):
+    """The robot model cache, built once by a 1-iteration run (so kills land in training)."""
+    cache = tmp_path_factory.mktemp("kill-cache")
+    env = dict(os.environ, LINKFORGE_CACHE=str(cache), MUJOCO_GL="osmesa")
+    r = subprocess.run(_linkforge("train", "--envs", "2", "--iterations", "1", "--threads", "1", "--quiet",
+                                  "--out", cache / "warm"), env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    return cache
+
+
+@pytest.mark.parametrize("sig,seed", [(signal.SIGKILL, 0), (signal.SIGTERM, 1)])
+def test_killed_training_resumes(tmp_path, warm_cache, sig, seed):
+    env = dict(os.environ, LINKFORGE_CACHE=str(warm_cache), MUJOCO_GL="osmesa")
     run = tmp_path / "run"
-    args = ["train", "--envs", "4", "--iterations", "4", "--save-interval", "1", "--threads", "1", "--quiet",
+    args = ["train", "--envs", "4", "--iterations", "6", "--save-interval", "1", "--threads", "1", "--quiet",
             "--out", run]
-    # warm the robot cache so that the kill lands in training, not in the first robot build
-    subprocess.run(_linkforge("train", "--envs", "2", "--iterations", "1", "--threads", "1", "--quiet",
-                              "--out", tmp_path / "warm"), env=env, cwd=tmp_path, capture_output=True, timeout=600)
-    delay = random.Random(seed).uniform(2.0, 9.0)
-    t0 = time.time()
-    rc, _, err = _kill_after(_linkforge(*args), delay, sig, env, tmp_path)
+    # after the start line (robots, actions, observations), at a random moment of the 6 iterations
+    rc, _, err = _kill_at(_linkforge(*args), "robots,", 1, random.Random(seed).uniform(0.0, 2.0), sig, env,
+                          tmp_path, stream="stderr")
     if rc != 0:
         if sig == signal.SIGTERM:
-            assert rc in (143, -15), (rc, err)
-        if run.exists():  # a run directory exists only once training started: it holds a valid config
-            json.loads((run / "config.json").read_text())
-            _loadable_checkpoints(run)  # every complete checkpoint loads
-            if sig == signal.SIGTERM:
-                assert not list(run.rglob("*.tmp*")), list(run.rglob("*.tmp*"))
+            assert rc == 143, (rc, err)
+        # the run directory appears only once the robot is built: it holds a valid config
+        json.loads((run / "config.json").read_text())
+        _loadable_checkpoints(run)  # every complete checkpoint loads
+        if sig == signal.SIGTERM:
+            assert not list(run.rglob("*.tmp*")), list(run.rglob("*.tmp*"))
     resume = (run / "checkpoints").is_dir() and any((run / "checkpoints").glob("model_*.pt"))
     r = subprocess.run(_linkforge(*args, *(["--resume"] if resume else [])), capture_output=True, text=True,
                        env=env, cwd=tmp_path, timeout=600)
-    assert r.returncode == 0, (time.time() - t0, r.stderr[-2000:])
-    assert max(_loadable_checkpoints(run)) == 4
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert max(_loadable_checkpoints(run)) == 6
     assert not list(run.rglob("*.tmp*")), list(run.rglob("*.tmp*"))
