@@ -10,8 +10,6 @@ from pathlib import Path
 
 import click
 
-MODEL_DIRS = ("mjcf", "urdf", "usd", "pybullet", "open_chain")
-
 
 def preflight(build_dir: Path) -> Path:
     """Refuse a build directory whose files do not parse, or that holds no simulator model."""
