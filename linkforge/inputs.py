@@ -187,9 +187,18 @@ def _tname(v) -> str:
     return type(v).__name__
 
 
+class Optional:
+    """A schema value that may be None or of `example`'s type."""
+
+    def __init__(self, example):
+        self.example = example
+
+
 def _type_ok(template, value) -> bool:
     if template is None:
         return True
+    if isinstance(template, Optional):
+        return value is None or _type_ok(template.example, value)
     if isinstance(template, bool):
         return isinstance(value, bool)
     if isinstance(template, int):
@@ -238,9 +247,11 @@ def check_schema(doc: dict, template: dict, where: str = "", open_keys=(), error
                 raise error(f"{path} = {v!r} is {_tname(v)}, expected a table")
             check_schema(v, t, path, open_keys, error)
         elif not _type_ok(t, v):
+            optional = isinstance(t, Optional)
+            t = t.example if optional else t
             expect = _tname(t)
             if isinstance(t, list) and t:
-                expect = f"a list of {_tname(t[0])[2:] if _tname(t[0]).startswith('a ') else _tname(t[0])}s"
+                expect = f"a list of {_tname(t[0]).split(' ', 1)[-1]}s"
             if isinstance(t, float):
                 expect = "a finite number"
-            raise error(f"{path} = {v!r} is {_tname(v)}, expected {expect}")
+            raise error(f"{path} = {v!r} is {_tname(v)}, expected {expect}{' or null' if optional else ''}")

@@ -16,10 +16,20 @@ class DesignFileError(LinkforgeError, ValueError):
 
 @lru_cache(maxsize=1)
 def design_schema() -> dict:
-    """The keys and value types of RobotDesign.to_dict() (the paper preset's, wheel variant included)."""
-    from linkforge.design import design
+    """The keys and value types of RobotDesign.to_dict() (the paper preset's, wheel variant included);
+    a field the dataclass allows to be None (`float | None`) takes None or its type."""
+    import dataclasses
 
-    return design(wheel=True).to_dict()
+    from linkforge.design import design
+    from linkforge.inputs import Optional
+
+    doc = design(wheel=True).to_dict()
+    for cls, sub in ((RobotDesign, doc), (LimbDesign, doc["limb"]), (LoopDesign, doc["limb"]["loop"]),
+                     (BodyDesign, doc["body"])):
+        for f in dataclasses.fields(cls):
+            if "None" in str(f.type) and f.name in sub:
+                sub[f.name] = Optional(sub[f.name])
+    return doc
 
 
 def design_from_dict(d: dict) -> RobotDesign:

@@ -15,8 +15,13 @@ def test_sim_pybullet_headless(builds):
 
 
 def test_sim_pybullet_refuses_a_directory_without_urdf(tmp_path):
-    (tmp_path / "design.json").write_text("{}")
+    import json
+
+    from linkforge.design import design
+
+    (tmp_path / "design.json").write_text(json.dumps({"design": design().to_dict()}))
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     r = subprocess.run([sys.executable, "-m", "linkforge.cli", "sim", "pybullet", str(tmp_path)],
                        capture_output=True, text=True, env=env, timeout=120)
-    assert r.returncode == 2 and "closures.json" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert len(r.stderr.splitlines()) == 1 and "no simulator model" in r.stderr, r.stderr
