@@ -67,7 +67,10 @@ def _commands():
     return out
 
 
-COMMANDS = _commands()
+# `view` serves until Ctrl-C: a hostile value it ignores (the replay-only --terrain in the designer,
+# any --host string) would serve forever; its refusals have their own tests (tests/view)
+SERVERS = {"view"}
+COMMANDS = [(p, c) for p, c in _commands() if p[0] not in SERVERS]
 
 
 def _hostile(p: click.Parameter) -> list:
