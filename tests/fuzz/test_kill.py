@@ -119,3 +119,65 @@ def test_killed_training_resumes(tmp_path, warm_cache, sig, seed):
     assert r.returncode == 0, r.stderr[-2000:]
     assert max(_loadable_checkpoints(run)) == 6
     assert not list(run.rglob("*.tmp*")), list(run.rglob("*.tmp*"))
+
+
+@pytest.mark.parametrize("sig,seed", [(signal.SIGKILL, 2), (signal.SIGTERM, 3)])
+def test_killed_benchmark_leaves_nothing_partial(tmp_path, warm_cache, sig, seed):
+    """A traverse benchmark killed at a random moment after it started leaves no output directory (only, after
+    SIGKILL, a staging folder the next run removes), and the rerun writes the whole result."""
+    env = dict(os.environ, LINKFORGE_CACHE=str(warm_cache), MUJOCO_GL="osmesa")
+    out = tmp_path / "bench"
+    args = ["bench", "traverse", "--limbs", "bennett", "--policy", f"bennett={warm_cache / 'warm'}", "--robots", "2",
+            "--direction", "forward", "--time-limit", "2", "--out", out]
+    p = subprocess.Popen(_linkforge(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                         cwd=tmp_path)
+    time.sleep(random.Random(seed).uniform(1.0, 6.0))
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=300)
+    names = sorted(n.name for n in tmp_path.iterdir())
+    if p.returncode != 0:  # killed before it finished (a fast machine may finish first: then it must be whole)
+        assert not out.exists(), names
+        if sig == signal.SIGTERM:
+            assert p.returncode == 143 and err.strip().endswith("linkforge: terminated"), (p.returncode, err)
+            assert names == [], names
+        else:
+            assert all(n.startswith(".bench.linkforge-staging-") for n in names), names
+        r = subprocess.run(_linkforge(*args), capture_output=True, text=True, env=env, cwd=tmp_path, timeout=600)
+        assert r.returncode == 0, r.stderr[-2000:]
+    assert sorted(n.name for n in tmp_path.iterdir()) == ["bench"]
+    assert {"results.json", "results.csv", "report.md"} <= {n.name for n in out.iterdir()}
+    json.loads((out / "results.json").read_text())
+
+
+STUDY_TOML = """
+[train]
+terrain = "flat"
+[traverse]
+directions = ["forward"]
+time_limit = 1.0
+"""
+
+
+@pytest.mark.parametrize("sig,seed", [(signal.SIGKILL, 4), (signal.SIGTERM, 5)])
+def test_killed_study_resumes_to_the_end(tmp_path, warm_cache, sig, seed):
+    """A study killed at a random moment resumes: the rerun finishes every stage, and every stage it keeps
+    is one that had completed (its outputs load)."""
+    env = dict(os.environ, LINKFORGE_CACHE=str(warm_cache), MUJOCO_GL="osmesa")
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(STUDY_TOML)
+    out = tmp_path / "study"
+    args = ["study", "--config", cfg, "--limbs", "bennett", "--iterations", "1", "--envs", "4", "--robots", "2",
+            "--out", out]
+    p = subprocess.Popen(_linkforge(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                         cwd=tmp_path)
+    time.sleep(random.Random(seed).uniform(2.0, 15.0))
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=300)
+    if sig == signal.SIGTERM and p.returncode != 0:
+        assert p.returncode == 143, (p.returncode, err)
+    r = subprocess.run(_linkforge(*args), capture_output=True, text=True, env=env, cwd=tmp_path, timeout=900)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert (out / "report.md").is_file() and (out / "traverse" / "results.json").is_file()
+    json.loads((out / "traverse" / "results.json").read_text())
+    assert (out / "train" / "bennett" / "checkpoints" / "model_1.pt").is_file()
+    assert not [q for q in out.rglob("*") if ".linkforge-staging-" in q.name or q.name.endswith(".part")]
