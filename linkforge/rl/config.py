@@ -233,11 +233,12 @@ def _int_in(name: str, v, lo: int, hi: int) -> None:
         raise ConfigError(f"{name} = {v!r} is invalid: it must be an integer in [{lo}, {hi}]")
 
 
-def _positive(name: str, v) -> None:
+def _positive(name: str, v, zero_ok: bool = False) -> None:
     import math
 
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-        raise ConfigError(f"{name} = {v!r} is invalid: it must be a finite number > 0")
+    ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and (v >= 0 if zero_ok else v > 0)
+    if not ok:
+        raise ConfigError(f"{name} = {v!r} is invalid: it must be a finite number {'>=' if zero_ok else '>'} 0")
 
 
 def validate(cfg: dict) -> None:
@@ -291,7 +292,8 @@ def validate(cfg: dict) -> None:
     _int_in("train.save_interval", t["save_interval"], 1, MAX_ITERATIONS)
     _int_in("train.max_iterations", t["max_iterations"], 1, MAX_ITERATIONS)
     a = t["algorithm"]
-    _positive("train.algorithm.learning_rate", a["learning_rate"])
+    # 0 is valid: the update then changes nothing (a warm start is checked that way)
+    _positive("train.algorithm.learning_rate", a["learning_rate"], zero_ok=True)
     _int_in("train.algorithm.num_learning_epochs", a["num_learning_epochs"], 1, 1000)
     _int_in("train.algorithm.num_mini_batches", a["num_mini_batches"], 1, 100000)
     if e["num_envs"] * t["num_steps_per_env"] < a["num_mini_batches"]:

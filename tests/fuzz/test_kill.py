@@ -38,6 +38,16 @@ def _kill_at(cmd, marker: str, nth: int, extra: float, sig, env, cwd, stream="st
     return p.returncode, out, err
 
 
+def _signal_unless_done(p, sig, after: float) -> None:
+    """Send sig `after` seconds from now, unless the process has ended by then."""
+    deadline = time.monotonic() + after
+    while time.monotonic() < deadline:
+        if p.poll() is not None:
+            return
+        time.sleep(0.05)
+    p.send_signal(sig)
+
+
 @pytest.fixture
 def env(tmp_path):
     return dict(os.environ, LINKFORGE_CACHE=str(tmp_path / "cache"), MUJOCO_GL="osmesa")
@@ -131,15 +141,16 @@ def test_killed_benchmark_leaves_nothing_partial(tmp_path, warm_cache, sig, seed
             "--direction", "forward", "--time-limit", "2", "--out", out]
     p = subprocess.Popen(_linkforge(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
                          cwd=tmp_path)
-    time.sleep(random.Random(seed).uniform(1.0, 6.0))
-    p.send_signal(sig)
+    _signal_unless_done(p, sig, random.Random(seed).uniform(1.0, 6.0))
     _, err = p.communicate(timeout=300)
     names = sorted(n.name for n in tmp_path.iterdir())
     if p.returncode != 0:  # killed before it finished (a fast machine may finish first: then it must be whole)
         assert not out.exists(), names
         if sig == signal.SIGTERM:
-            assert p.returncode == 143 and err.strip().endswith("linkforge: terminated"), (p.returncode, err)
-            assert names == [], names
+            # 143 once linkforge's handler is in place; -15 only if the signal came during interpreter start-up
+            assert p.returncode in (143, -15), (p.returncode, err)
+            assert p.returncode == -15 or err.strip().endswith("linkforge: terminated"), err
+            assert names == [], names  # either way nothing is left behind
         else:
             assert all(n.startswith(".bench.linkforge-staging-") for n in names), names
         r = subprocess.run(_linkforge(*args), capture_output=True, text=True, env=env, cwd=tmp_path, timeout=600)
@@ -168,13 +179,12 @@ def test_killed_study_resumes_to_the_end(tmp_path, warm_cache, sig, seed):
     out = tmp_path / "study"
     args = ["study", "--config", cfg, "--limbs", "bennett", "--iterations", "1", "--envs", "4", "--robots", "2",
             "--out", out]
-    p = subprocess.Popen(_linkforge(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                         cwd=tmp_path)
-    time.sleep(random.Random(seed).uniform(2.0, 15.0))
-    p.send_signal(sig)
-    _, err = p.communicate(timeout=300)
-    if sig == signal.SIGTERM and p.returncode != 0:
-        assert p.returncode == 143, (p.returncode, err)
+    # at a random stage (build, train, traverse), a random moment after it started
+    rng = random.Random(seed)
+    rc, _, err = _kill_at(_linkforge(*args), ": running", rng.randint(1, 3), rng.uniform(0.0, 1.0), sig, env,
+                          tmp_path, stream="stderr")
+    if sig == signal.SIGTERM and rc != 0 and "study finished" not in err:
+        assert rc == 143, (rc, err)
     r = subprocess.run(_linkforge(*args), capture_output=True, text=True, env=env, cwd=tmp_path, timeout=900)
     assert r.returncode == 0, r.stderr[-2000:]
     assert (out / "report.md").is_file() and (out / "traverse" / "results.json").is_file()
