@@ -202,7 +202,7 @@ def _design_options(fn):
 MAX_LENGTH = 10.0  # m: a link longer than this is not a printable robot's (and overflows the solver)
 
 
-def _make_design(type_, a, b, alpha, beta, branch, preset, wheel=False):
+def _make_design(type_, a, b, alpha, beta, branch, preset, wheel=False, motor=None):
     from linkforge.design import design
 
     for name, v in (("a", a), ("b", b)):
@@ -210,7 +210,7 @@ def _make_design(type_, a, b, alpha, beta, branch, preset, wheel=False):
             raise LinkforgeError(f"{name} = {v:g} m is invalid: it must be a length in (0, {MAX_LENGTH:g}] m")
 
     return design(type=type_, a=a, b=b, alpha_deg=alpha, beta_deg=beta, branch=branch,
-                  preset=preset, wheel=wheel)
+                  preset=preset, wheel=wheel, motor=motor)
 
 
 @cli.command()
@@ -314,6 +314,9 @@ def ik(type_, a, b, alpha, beta, branch, preset, foot, branch_ik, as_json):
 @cli.command()
 @_design_options
 @click.option("--wheel", is_flag=True, help="The wheel-leg variant: a driven wheel at each foot.")
+@click.option("--motor", default=None, metavar="NAME",
+              help="The limb servo, a catalogue entry (default: the preset's, XW540-T140); it sets the "
+                   "modules' masses and every format's actuator limits.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("build"), show_default=True,
               help="Output directory (written atomically).")
 @click.option("--formats", default=None, help="Comma-separated formats (default: all). Use 'all' or a subset.")
@@ -324,7 +327,7 @@ def ik(type_, a, b, alpha, beta, branch, preset, foot, branch_ik, as_json):
 @click.option("--bed", default="250x250", show_default=True, metavar="XxY",
               help="Print bed in millimetres; parts that do not fit one plate go onto more plates.")
 @click.option("--force", is_flag=True, help="Replace an existing output directory.")
-def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collision, cache_dir, bed, force):
+def build(type_, a, b, alpha, beta, branch, preset, wheel, motor, out, formats, collision, cache_dir, bed, force):
     """Build a robot: design, printable parts and a model for every simulator.
 
     \b
@@ -336,7 +339,7 @@ def build(type_, a, b, alpha, beta, branch, preset, wheel, out, formats, collisi
     from linkforge.export.registry import parse_formats
     from linkforge.export.writer import check_output_dir
 
-    d = _make_design(type_, a, b, alpha, beta, branch, preset, wheel)
+    d = _make_design(type_, a, b, alpha, beta, branch, preset, wheel, motor)
     if formats is not None:
         _nonempty_list("formats", formats)
         parse_formats(formats)

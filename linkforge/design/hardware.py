@@ -19,7 +19,9 @@ class Motor:
     source: str
 
     def torque_limit(self, speed):
-        """Linear torque-speed envelope: full stall torque at rest, zero at the no-load speed."""
+        """The torque-speed envelope at 12 V: a DC motor's straight line from the stall torque at rest
+        to zero at the no-load speed (the maker's performance graph is this line to within its
+        measurement). The RL env applies it when motoring; braking gets the stall torque."""
         import numpy as np
 
         frac = 1.0 - np.abs(speed) / self.no_load_speed
@@ -114,12 +116,91 @@ MATERIALS: dict[str, Material] = {
     "PLA": Material("PLA", 1240.0, 0.0012, "NatureWorks Ingeo 4043D datasheet: 1.24 g/cm^3"),
 }
 
-# Masses of the assembled modules of the real robot, from the paper's public repository
-# (ancorasir/BennettWheelLegRL, URDF inertials; facts.md "Repository masses").
-MODULE_MASSES = {
+# Masses of the real robot's parts that linkforge does not derive, from the paper's public repository
+# (ancorasir/BennettWheelLegRL, URDF inertials; facts.md "Repository masses"). Its hip module (0.185 kg)
+# and co-axial pair (0.478 kg) are not here: they are XW540-T140 masses and are derived from the chosen
+# motor instead (`hip_module`, `coaxial_module`), so that a model never carries one motor's mass with
+# another motor's torque.
+REPOSITORY_MASSES = {
     "body": 0.522,  # kg, the body frame with electronics
-    "hip_module": 0.185,  # kg, the hip motor with its snap-clutch housing
-    "coaxial_module": 0.478,  # kg, the co-axial motor pair with belts and pulleys
     "wheel": 0.0965,  # kg, one wheel of the wheel-leg variant
-    "total": 3.84,  # kg, whole robot
+    "total": 3.84,  # kg, whole robot (XW540-T140 servos)
 }
+
+STEEL, ALUMINIUM, NEOPRENE = 7850.0, 2700.0, 1230.0  # kg/m^3, handbook densities
+
+
+@dataclass(frozen=True)
+class ModulePart:
+    """One item of a servo module: what it is, how many, its mass each, and where the mass is from."""
+
+    item: str
+    count: int
+    mass: float  # kg, each
+    source: str
+
+
+def _cyl(d: float, length: float, rho: float, bore: float = 0.0) -> float:
+    return rho * math.pi / 4.0 * (d * d - bore * bore) * length
+
+
+# Accessories of one servo, the same for every motor in MOTORS (all mount with M2.5 screws on a
+# 20 mm-class horn). Each is an estimate from its envelope and a handbook density (stated), not a
+# weighed part; together 16 g per servo against the servo's 82-185 g.
+_HORN = ModulePart("aluminium servo horn", 1, _cyl(0.020, 0.003, ALUMINIUM),
+                   "estimate: disc 20 mm x 3 mm, aluminium 2700 kg/m^3")
+_SCREWS = ModulePart("M2.5 x 6 socket screw", 8, _cyl(0.0025, 0.006, STEEL) + _cyl(0.0045, 0.0025, STEEL),
+                     "estimate: ISO 4762 M2.5 x 6 envelope, steel 7850 kg/m^3 (4 horn + 4 case screws)")
+_CABLE = ModulePart("3-pin servo cable, 180 mm", 1, 0.005, "estimate: three 24 AWG cores with connectors")
+# The co-axial pair's drive: each motor turns a GT2 aluminium pulley that belts to the printed pulley
+# on link 1 or link 4 (the printed pulleys are part of the link meshes' mass).
+_PULLEY = ModulePart("GT2 20-tooth aluminium pulley, 5 mm bore", 1,
+                     _cyl(0.016, 0.016, ALUMINIUM, bore=0.005),
+                     "estimate: 16 mm x 16 mm hub and flange envelope less the 5 mm bore, aluminium")
+_BELT = ModulePart("GT2 6 mm timing belt, closed loop 200 mm", 1, 0.2 * 0.006 * 0.00138 * NEOPRENE,
+                   "estimate: 6 x 1.38 mm section x 200 mm, neoprene 1230 kg/m^3 (glass cords neglected)")
+
+
+@dataclass(frozen=True)
+class ToeCap:
+    """The rubber foot pushed onto link 2's printed cap seat: a ball whose centre is the foot point."""
+
+    name: str
+    radius: float  # m, outer radius of the ball
+    bore: float  # m, diameter of its blind bore (fits the cap seat)
+    mass: float  # kg
+    source: str
+
+
+# A 30 mm rubber ball foot with a 9 mm blind bore, pushed onto the 9 mm cap seat up to the foot point.
+# Its radius is what the ground meets: with a 15 mm ball the same policy walks alike on a plane and on
+# MuJoCo's heightfield (benchmarks/hfield_parity.py), where a 6-12 mm tip sank through the prism
+# edges of a heightfield. Mass: estimate, the ball less its bore, rubber 1100 kg/m^3 (handbook).
+TOE_CAPS: dict[str, ToeCap] = {
+    "ball-30": ToeCap("ball-30", 0.015, 0.009,
+                      1100.0 * (4.0 / 3.0 * math.pi * 0.015**3 - math.pi / 4 * 0.009**2 * 0.015),
+                      "estimate: 30 mm rubber ball, 9 mm x 15 mm blind bore, rubber 1100 kg/m^3"),
+}
+
+
+def _servo(motor: Motor, count: int) -> list[ModulePart]:
+    return [ModulePart(f"{motor.name} servo", count, motor.mass, motor.source),
+            *(ModulePart(p.item, p.count * count, p.mass, p.source) for p in (_HORN, _SCREWS, _CABLE))]
+
+
+def hip_module(motor_name: str) -> tuple[ModulePart, ...]:
+    """The hip module: one servo with its horn, screws and cable. Its snap-clutch housing is the
+    printed hip bracket, whose mass comes from its mesh."""
+    return tuple(_servo(MOTORS[motor_name], 1))
+
+
+def coaxial_module(motor_name: str) -> tuple[ModulePart, ...]:
+    """The co-axial pair: two servos, each with its horn, screws and cable, a GT2 drive pulley and a
+    belt to the printed pulley on its link."""
+    return (*_servo(MOTORS[motor_name], 2), ModulePart(_PULLEY.item, 2, _PULLEY.mass, _PULLEY.source),
+            ModulePart(_BELT.item, 2, _BELT.mass, _BELT.source))
+
+
+def module_mass(parts) -> float:
+    """Total mass of a module's parts, kg."""
+    return float(sum(p.count * p.mass for p in parts))

@@ -1,12 +1,13 @@
 """Presets: the paper's prototype and its planar and spherical counterparts.
 
-All three share the motors, the body and the standing height; each number's source is beside it.
+All three share the motors (the XW540-T140), the body and the standing height; each number's source is beside it.
 """
 
 from __future__ import annotations
 
 import math
 
+from linkforge.design.hardware import MOTORS
 from linkforge.design.params import BodyDesign, LimbDesign, LoopDesign, RobotDesign
 from linkforge.errors import DesignError
 
@@ -30,6 +31,11 @@ HOME_LATERAL = {"bennett": 0.10, "planar": None, "spherical": 0.10}  # m
 # configurations (theta1 = 145 deg) at the shared standing height.
 SPHERICAL_FOOT_EXT = 0.29  # m
 
+# The motor of the robot the paper's RL ran on (its public repository's masses are XW540-T140 servos,
+# facts.md "Motors"), at its catalogue stall torque (6.9 N m) and torque-speed envelope. The light
+# robot with the XM430-W210 (3.0 N m, 82 g) is `--motor XM430-W210`, with its own module masses.
+PAPER_MOTOR = "XW540-T140"
+
 PRESETS = ("paper", "paper-planar", "paper-spherical")
 TYPE_OF_PRESET = {"paper": "bennett", "paper-planar": "planar", "paper-spherical": "spherical"}
 PRESET_OF_TYPE = {v: k for k, v in TYPE_OF_PRESET.items()}
@@ -49,10 +55,17 @@ def design(
     preset: str = "paper",
     wheel: bool = False,
     name: str | None = None,
+    motor: str | None = None,
 ) -> RobotDesign:
-    """A complete robot design from what the user gave; the preset fills in the rest."""
+    """A complete robot design from what the user gave; the preset fills in the rest.
+
+    motor: the limb servo (a `MOTORS` key); the presets use PAPER_MOTOR. The wheel servo stays the
+    XW540-T140."""
     if preset not in PRESETS:
         raise DesignError(f"preset = {preset!r} is unknown: choose one of {', '.join(PRESETS)}")
+    motor = PAPER_MOTOR if motor is None else motor
+    if motor not in MOTORS:
+        raise DesignError(f"motor = {motor!r} is unknown: choose one of {', '.join(MOTORS)}")
     loop_type = type or TYPE_OF_PRESET[preset]
     loop = LoopDesign.from_user(
         loop_type, a, b, alpha_deg, beta_deg, branch,
@@ -64,22 +77,23 @@ def design(
         home_height=HOME_HEIGHT,
         home_lateral=HOME_LATERAL[loop_type],
         wheel=wheel,
-        # The wheel-leg robot uses the waterproof XW540-T140 throughout (paper, Method).
-        motor="XW540-T140" if wheel else "XM430-W210",
+        motor=motor,
     )
     if name is None:
         tag = f"{loop_type}"
         if loop_type != "planar":
             tag += f"_a{math.degrees(loop.alpha):g}"
         name = tag.replace(".", "p") + ("_wheel" if wheel else "")
+        if motor != PAPER_MOTOR:
+            name += "_" + motor.lower().replace("-", "")
     return RobotDesign(name=name, limb=limb, body=BodyDesign(), preset=preset)
 
 
-def for_limb(limb: str) -> RobotDesign:
+def for_limb(limb: str, motor: str | None = None) -> RobotDesign:
     """The preset robot for a training limb name: bennett, planar, spherical or bennett-wheel."""
     names = {"bennett": ("bennett", False), "planar": ("planar", False),
              "spherical": ("spherical", False), "bennett-wheel": ("bennett", True)}
     if limb not in names:
         raise DesignError(f"limb = {limb!r} is unknown: choose one of {', '.join(names)}")
     t, wheel = names[limb]
-    return design(type=t, preset=PRESET_OF_TYPE[t], wheel=wheel)
+    return design(type=t, preset=PRESET_OF_TYPE[t], wheel=wheel, motor=motor)

@@ -2,7 +2,8 @@
 
     mjcf/robot.xml    the robot: `base` with a free joint, the joint tree, one revolute closure per
                       loop as two equality `connect`s on the cut joint's axis, position actuators
-                      (kp, kv, forcerange = the motor's stall torque), foot sites and contact geoms
+                      (kp, kv, forcerange = the motor's stall torque, user = stall torque and
+                      no-load speed), foot sites and contact geoms
     mjcf/scene.xml    includes robot.xml; floor, light and the keyframe "home" (loops closed)
     mjcf/assets/*.stl meshes (visual; collision meshes in the "hulls"/"mesh" modes)
 
@@ -29,6 +30,7 @@ CLOSURE_SOLREF = (2 * TIMESTEP, 1.0)
 CLOSURE_SOLIMP = (0.999, 0.9999, 0.001, 0.5, 2.0)
 WORLD_BIT, BASE_BIT = 1, 1 << 5
 GROUP_VISUAL, GROUP_COLLISION = 2, 3
+ACTUATOR_USER = ("torque_limit", "velocity_limit")  # actuator user data: N m, rad/s (the motor's envelope)
 
 
 def _f(v) -> str:
@@ -146,6 +148,10 @@ def robot_xml(model: RobotModel, meshdir: str = "assets") -> ET.Element:
         " Euler, not implicitfast: MuJoCo's implicit integrators let the loop-closure equalities drift"
         " (a driven sweep at dt 0.005 s: worst closure 1.1e-3 m implicitfast, 1.5e-4 m Euler). "))
     ET.SubElement(root, "option", timestep=f"{TIMESTEP:g}", integrator="Euler")
+    if model.actuators:
+        # each actuator's user data: (stall torque N m, no-load speed rad/s) of its motor, the
+        # torque-speed envelope the RL env applies (MJCF has no velocity limit of its own)
+        ET.SubElement(root, "size", nuser_actuator=str(len(ACTUATOR_USER)))
     _defaults_block(root)
     if model.meshes:
         asset = ET.SubElement(root, "asset")
@@ -179,6 +185,7 @@ def robot_xml(model: RobotModel, meshdir: str = "assets") -> ET.Element:
                 e = ET.SubElement(act, "velocity", name=a.name, joint=a.joint, kv=f"{a.kd:g}")
             e.set("forcerange", _f([-a.torque_limit, a.torque_limit]))
             e.set("forcelimited", "true")
+            e.set("user", _f([a.torque_limit, a.velocity_limit]))
             if a.ctrl_range is not None:
                 e.set("ctrlrange", _f(a.ctrl_range))
                 e.set("ctrllimited", "true")

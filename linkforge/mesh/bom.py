@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from linkforge.design.hardware import MATERIALS, MODULE_MASSES, MOTORS
+from linkforge.design.hardware import MATERIALS, MOTORS, REPOSITORY_MASSES, coaxial_module, hip_module, module_mass
 from linkforge.design.params import RobotDesign
 from linkforge.mesh.settings import PartSettings
 
@@ -27,6 +27,10 @@ class BomRow:
                 "source": self.source}
 
 
+def _parts_source(parts) -> str:
+    return "; ".join(f"{p.count} x {p.item} {p.mass * 1000:.1f} g ({p.source})" for p in parts)
+
+
 def bill_of_hardware(design: RobotDesign, st: PartSettings) -> list[BomRow]:
     n = len(LIMBS)
     b, bolt = st.bearing_spec, st.bolt_spec
@@ -35,12 +39,11 @@ def bill_of_hardware(design: RobotDesign, st: PartSettings) -> list[BomRow]:
         BomRow("ball bearing", b.name, n * 4 * BEARINGS_PER_LINK, b.mass, b.source),
         BomRow("shoulder bolt", f"{bolt.name} ({bolt.thread} thread)", n * JOINTS_PER_LIMB, bolt.mass, bolt.source),
         BomRow(f"{bolt.thread} lock nut", bolt.thread, n * JOINTS_PER_LIMB, None, "ISO 10511"),
-        BomRow("hip servo module", f"{motor.name} with snap-clutch housing", n, MODULE_MASSES["hip_module"],
-               "repository module mass (ancorasir/BennettWheelLegRL); servo: " + motor.source),
-        BomRow("co-axial servo module", f"2 x {motor.name}, belts and idlers", n, MODULE_MASSES["coaxial_module"],
-               "repository module mass (ancorasir/BennettWheelLegRL)"),
-        BomRow("GT2 timing belt", f"6 mm wide, to {st.pulley_teeth}-tooth printed pulleys", 2 * n, None,
-               "GT2 2 mm pitch"),
+        BomRow("hip servo module", f"{motor.name} with horn, screws and cable", n,
+               module_mass(hip_module(motor.name)), _parts_source(hip_module(motor.name))),
+        BomRow("co-axial servo module", f"2 x {motor.name}, GT2 pulleys and belts to {st.pulley_teeth}-tooth "
+               "printed pulleys", n, module_mass(coaxial_module(motor.name)),
+               _parts_source(coaxial_module(motor.name))),
         BomRow("body electronics", "controller, battery, wiring", 1, None,
                "included in the repository body mass 0.522 kg"),
     ]
@@ -48,10 +51,11 @@ def bill_of_hardware(design: RobotDesign, st: PartSettings) -> list[BomRow]:
         wm = MOTORS[design.limb.wheel_motor]
         rows.append(BomRow("wheel servo", wm.name, n, wm.mass, wm.source))
         rows.append(BomRow("wheel with tyre", f"{2 * design.limb.wheel_radius * 1000:g} mm, printed hub", n,
-                           MODULE_MASSES["wheel"], "repository wheel mass (ancorasir/BennettWheelLegRL)"))
+                           REPOSITORY_MASSES["wheel"], "repository wheel mass (ancorasir/BennettWheelLegRL)"))
     else:
-        rows.append(BomRow("rubber toe cap", f"{2 * st.cap_seat_radius * 1000:g} mm bore", n, None,
-                           "push-on chair-leg cap"))
+        cap = st.toe_cap_spec
+        rows.append(BomRow("rubber toe cap", f"{2 * cap.radius * 1000:g} mm ball, {cap.bore * 1000:g} mm bore onto the "
+                           f"{2 * st.cap_seat_radius * 1000:g} mm seat", n, cap.mass, cap.source))
     return rows
 
 

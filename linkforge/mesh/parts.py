@@ -11,7 +11,7 @@ import manifold3d as mf
 import numpy as np
 import trimesh
 
-from linkforge.design.hardware import MATERIALS, MODULE_MASSES
+from linkforge.design.hardware import MATERIALS, REPOSITORY_MASSES
 from linkforge.design.params import RobotDesign
 from linkforge.errors import DesignError
 from linkforge.kinematics.limb import LINKS, CoaxialLimb, limb_frames, link_axes
@@ -65,7 +65,7 @@ class Parts:
             "bodies": {k: v.to_dict() for k, v in self.bodies.items()},
             "limbs": list(LIMBS),
             "total_mass": self.total_mass(),
-            "reference_total_mass": MODULE_MASSES["total"],
+            "reference_total_mass": REPOSITORY_MASSES["total"],
             "material": material_row(self.design),
             "printed_mass": {k: float(v.mesh.volume * MATERIALS[v.material].density) for k, v in self.parts.items()},
             "hardware": [r.to_dict() for r in self.hardware],

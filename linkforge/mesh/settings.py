@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from linkforge.design.hardware import BEARINGS, BOLTS
+from linkforge.design.hardware import BEARINGS, BOLTS, TOE_CAPS
 from linkforge.errors import DesignError
 
 
@@ -24,6 +24,7 @@ class PartSettings:
     toe_length: float = 0.012  # m, toe extrusion length (to the foot point)
     cap_seat_radius: float = 0.0045  # m, spigot the rubber cap is pushed onto
     cap_seat_length: float = 0.008  # m
+    toe_cap: str = "ball-30"  # rubber foot on the cap seat (TOE_CAPS): the ground contact
     pulley_teeth: int = 40  # GT2 belt pulley on the driven links at loop joint 1
     pulley_width: float = 0.007  # m (6 mm belt + 1 mm)
     sphere_radius: float = 0.06  # m, arc radius of the inner layer of a spherical limb's links
@@ -37,6 +38,8 @@ class PartSettings:
     def __post_init__(self):
         if self.bearing not in BEARINGS:
             raise DesignError(f"bearing = {self.bearing!r} is unknown: choose one of {', '.join(BEARINGS)}")
+        if self.toe_cap not in TOE_CAPS:
+            raise DesignError(f"toe_cap = {self.toe_cap!r} is unknown: choose one of {', '.join(TOE_CAPS)}")
         if self.bolt not in BOLTS:
             raise DesignError(f"bolt = {self.bolt!r} is unknown: choose one of {', '.join(BOLTS)}")
         for name in ("boss_diameter", "toe_radius", "toe_length", "cap_seat_radius", "cap_seat_length",
@@ -56,6 +59,10 @@ class PartSettings:
     @property
     def bolt_spec(self):
         return BOLTS[self.bolt]
+
+    @property
+    def toe_cap_spec(self):
+        return TOE_CAPS[self.toe_cap]
 
     def to_dict(self) -> dict:
         return asdict(self)

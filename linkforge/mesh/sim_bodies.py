@@ -8,7 +8,7 @@ import logging
 import numpy as np
 import trimesh
 
-from linkforge.design.hardware import MODULE_MASSES, MOTORS
+from linkforge.design.hardware import MOTORS, REPOSITORY_MASSES, coaxial_module, hip_module, module_mass
 from linkforge.kinematics.limb import LINKS
 from linkforge.mesh import massprops as MP
 from linkforge.mesh import primitives as P
@@ -31,6 +31,9 @@ def _hardware_of_link(design, st, link: LinkSolid) -> list[MassProps]:
         if i == 1:  # each link carries the shoulder bolt of its second joint
             out.append(MP.cylinder(bolt.mass, bolt.shoulder_diameter / 2, 0.025, e.centre + 0.5 * (lo + hi) * e.axis,
                                    e.axis))
+    if link.foot is not None and not design.limb.wheel:  # the rubber ball foot, centred on the foot point
+        cap = st.toe_cap_spec
+        out.append(MassProps(cap.mass, np.asarray(link.foot, float), 0.4 * cap.mass * cap.radius**2 * np.eye(3)))
     return out
 
 
@@ -40,7 +43,10 @@ def mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half):
         bodies[k] = MP.combine([MP.from_mesh(meshes[k], rho), *_hardware_of_link(design, st, links[k])])
     T = np.eye(4)
     T[:3, 3] = mod_c
-    bodies["hip"] = MP.combine([MP.from_mesh(meshes["hip"], rho), MP.box(MODULE_MASSES["coaxial_module"], mod_half, T)])
+    # the servo modules' masses come from the design's motor plus their belts, pulleys, horns,
+    # screws and cables (linkforge.design.hardware, each part with its source)
+    m_hip, m_coax = module_mass(hip_module(design.limb.motor)), module_mass(coaxial_module(design.limb.motor))
+    bodies["hip"] = MP.combine([MP.from_mesh(meshes["hip"], rho), MP.box(m_coax, mod_half, T)])
     # base: the repository body mass (frame with electronics) split into the printed trays and an
     # electronics block filling the rest, plus the four hip servo modules fixed in the frame
     printed = [MP.from_mesh(m, rho) for m in body_meshes.values()]
@@ -49,7 +55,9 @@ def mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half):
     items = list(printed)
     notes = {"base_mass": f"repository body mass {m_body:g} kg (frame with electronics): printed trays "
                           f"{m_printed:.3f} kg from the mesh, electronics block {max(m_body - m_printed, 0):.3f} kg; "
-                          f"plus 4 hip modules x {MODULE_MASSES['hip_module']:g} kg"}
+                          f"plus 4 hip modules x {m_hip:.4f} kg ({design.limb.motor})",
+             "coaxial_module_mass": f"{m_coax:.4f} kg: 2 x {design.limb.motor} with horns, screws, cables, "
+                                    "GT2 pulleys and belts (linkforge.design.hardware.coaxial_module)"}
     if m_body > m_printed:
         L, W, H = design.body.length, design.body.width, design.body.height
         items.append(MP.box(m_body - m_printed, (0.3 * L, 0.3 * W, 0.25 * H)))
@@ -58,7 +66,7 @@ def mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half):
     for c in hip_module_centres(design).values():
         Tm = np.eye(4)
         Tm[:3, 3] = c
-        items.append(MP.box(MODULE_MASSES["hip_module"], HIP_MODULE_HALF, Tm))
+        items.append(MP.box(m_hip, HIP_MODULE_HALF, Tm))
     bodies["base"] = MP.combine(items)
     if design.limb.wheel:
         r = design.limb.wheel_radius
@@ -67,10 +75,10 @@ def mass_props(design, st, links, meshes, body_meshes, rho, mod_c, mod_half):
         Tw = np.eye(4)
         Tw[:3, 3] = [0.0, 0.0, zm]
         bodies["wheel"] = MP.combine([
-            MP.cylinder(MODULE_MASSES["wheel"], r, st.wheel_width, np.zeros(3), np.array([0.0, 0.0, 1.0])),
+            MP.cylinder(REPOSITORY_MASSES["wheel"], r, st.wheel_width, np.zeros(3), np.array([0.0, 0.0, 1.0])),
             MP.box(wm.mass, np.array([wm.size[1], wm.size[2], wm.size[0]]) / 2, Tw),
         ])
-        notes["wheel_mass"] = (f"wheel {MODULE_MASSES['wheel']:g} kg (repository, hub and tyre) plus the "
+        notes["wheel_mass"] = (f"wheel {REPOSITORY_MASSES['wheel']:g} kg (repository, hub and tyre) plus the "
                                f"{wm.name} wheel servo {wm.mass:g} kg on the wheel body")
     return bodies, notes
 
@@ -110,9 +118,21 @@ def body_collisions(design, st, mode, links, meshes, body_meshes, mod_c, mod_hal
         return out
     r = 0.5 * max(design.link_width, design.link_thickness)
     for k in LINKS:
-        shapes = [P.capsule(a, b, r) for a, b in links[k].segments]
-        if k == "link2" and links[k].foot is not None and not design.limb.wheel:
-            shapes.append(P.sphere(links[k].foot, st.toe_radius))
+        foot = links[k].foot if k == "link2" and not design.limb.wheel else None
+        if foot is None:
+            out[k] = [P.capsule(a, b, r) for a, b in links[k].segments]
+            continue
+        # The toe is the ball foot, the one ground contact: the bar's capsule stops a ball radius
+        # short of the foot point, so that its end cap lies inside the ball and never meets the
+        # ground first (it used to end at the foot point with a radius larger than the toe's).
+        R = st.toe_cap_spec.radius
+        shapes = []
+        for a, b in links[k].segments:
+            a, b = np.asarray(a, float), np.asarray(b, float)
+            if np.linalg.norm(b - foot) < 1e-9:
+                b = b - R * (b - a) / np.linalg.norm(b - a)
+            shapes.append(P.capsule(a, b, r))
+        shapes.append(P.sphere(foot, R))
         out[k] = shapes
     out["hip"] = [P.oriented_box(meshes["hip"]), P.box(mod_c, mod_half)]
     L, H = design.body.length, design.body.height

@@ -61,6 +61,19 @@ def terrain_from_cfg(tc: dict) -> Terrain:
         raise ConfigError(str(exc)) from exc
 
 
+def motor_limits(m) -> tuple[np.ndarray, np.ndarray]:
+    """(stall torque N m, no-load speed rad/s) per actuator of a compiled robot model: the motor
+    envelope the MJCF exporter writes into each actuator's user data."""
+    if m.nuser_actuator < 2:
+        raise ConfigError("the robot model carries no motor data (actuator user = stall torque, no-load speed): "
+                          "rebuild it with this linkforge (`linkforge build`)")
+    stall, no_load = m.actuator_user[:, 0].copy(), m.actuator_user[:, 1].copy()
+    if not (np.all(stall > 0) and np.all(no_load > 0)):
+        raise ConfigError(f"the robot model's motor data is invalid: stall {stall.tolist()} N m, no-load "
+                          f"{no_load.tolist()} rad/s must all be > 0")
+    return stall, no_load
+
+
 class LinkforgeEnv(_VecEnvBase):
     def __init__(self, cfg: dict | None = None, terrain: Terrain | None = None, robot_xml=None,
                  cache_dir=None, visual: bool = False):
@@ -77,22 +90,19 @@ class LinkforgeEnv(_VecEnvBase):
         if terrain is not None:
             cfg["terrain"]["kind"] = "custom"
 
-        from linkforge.design.hardware import MOTORS
-        from linkforge.design.presets import for_limb
-
-        design = for_limb(e["limb"])
-        self.motor = MOTORS[design.limb.motor]
         xml = robot_xml if robot_xml is not None else robot_xml_path(e["limb"], e["model"], cache_dir)
         self.robot_xml = str(xml)
         self.physics_dt = float(s["dt"]) / int(s["substeps"])
         self.nsub = int(s["decimation"]) * int(s["substeps"])
         self.decimation = int(s["decimation"])
-        stall = self.motor.stall_torque * float(c["torque_scale"])
         m, info, _ = load_scene(xml, self.terrain, visual=visual, dt=self.physics_dt,
                                 friction=float(cfg["terrain"]["friction"]), torque_limits=None)
-        # torque limits: every actuator is one motor of the design (hip, co-axial pair, wheel)
-        m.actuator_ctrlrange[:] = [-stall, stall]
-        m.actuator_forcerange[:] = [-stall, stall]
+        # The motors are the model's: each actuator's stall torque and no-load speed as robot.xml
+        # carries them (its user data), never a preset's; torque_scale multiplies the stall torque.
+        stall, no_load = motor_limits(m)
+        stall = stall * float(c["torque_scale"])
+        m.actuator_ctrlrange[:] = np.stack([-stall, stall], axis=1)
+        m.actuator_forcerange[:] = np.stack([-stall, stall], axis=1)
         if s["solver_iterations"]:
             m.opt.iterations = int(s["solver_iterations"])
         self.mj_model, self.info = m, info
@@ -126,10 +136,10 @@ class LinkforgeEnv(_VecEnvBase):
         self.default_dof_pos = self.home[self.q_idx.to(dev)].to(self.fdtype)
         self.kp, self.kd = float(c["stiffness"]), float(c["damping"])
         self.action_scale = float(c["action_scale"])
-        self.stall = stall
-        self.no_load = float(self.motor.no_load_speed)
+        self.stall = torch.as_tensor(stall, device=bd, dtype=torch.float64)  # (A,) N m, scaled
+        self.no_load = torch.as_tensor(no_load, device=bd, dtype=torch.float64)  # (A,) rad/s
         self.dof_pos_limits = torch.as_tensor(np.clip(info.act_range, -10, 10), device=dev, dtype=self.fdtype)
-        self.dof_vel_limits = torch.full((A,), self.no_load, device=dev)
+        self.dof_vel_limits = torch.as_tensor(no_load, device=dev, dtype=self.fdtype)
         nfeet = len(LEGS)
         self.foot_adr = torch.as_tensor(info.foot_sensor, device=bd)
         self.col_adr = torch.as_tensor(info.collision_sensor, device=bd, dtype=torch.long)
@@ -228,8 +238,9 @@ class LinkforgeEnv(_VecEnvBase):
                 tau = torch.where(self.wheel, wkd * (wheel_target - qd), tau)
             # torque-speed envelope: motoring (tau, qdot same sign) is limited to stall (1 - |w|/w0);
             # braking gets the full stall torque
-            env_lim = self.stall * torch.clip(1.0 - qd.abs() / self.no_load, 0.0, 1.0)
-            lim = torch.where(tau * qd > 0, env_lim, torch.full_like(env_lim, self.stall))
+            stall = self.stall.to(qd.dtype)
+            env_lim = stall * torch.clip(1.0 - qd.abs() / self.no_load.to(qd.dtype), 0.0, 1.0)
+            lim = torch.where(tau * qd > 0, env_lim, stall.expand_as(env_lim))
             tau = torch.clip(tau, -lim, lim)
             b.step(tau)
             qd_new = b.qvel[:, self.v_idx]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from linkforge.design.hardware import MATERIALS, MODULE_MASSES
+from linkforge.design.hardware import MATERIALS, REPOSITORY_MASSES, coaxial_module, hip_module, module_mass
 from linkforge.mesh import massprops as MP
 from linkforge.mesh.types import MassProps
 
@@ -20,11 +20,15 @@ def test_every_body_has_a_valid_inertia(any_parts):
 
 
 def test_robot_mass_is_near_the_real_robot(preset_parts):
+    # the preset's servos are the XW540-T140 of the repository's 3.84 kg robot; the modules' masses
+    # are derived from the motor and their accessories (3.49 kg in all for the preset, 9% under the
+    # repository's, whose co-axial pair weighs 64 g more than its two servos, pulleys and belts)
     total = preset_parts.total_mass()
-    assert total == pytest.approx(MODULE_MASSES["total"], rel=0.08)
-    b = preset_parts.bodies
-    assert b["base"].mass == pytest.approx(preset_parts.design.body.mass + 4 * MODULE_MASSES["hip_module"])
-    assert b["hip"].mass > MODULE_MASSES["coaxial_module"]
+    assert total == pytest.approx(REPOSITORY_MASSES["total"], rel=0.10)
+    b, motor = preset_parts.bodies, preset_parts.design.limb.motor
+    assert motor == "XW540-T140"
+    assert b["base"].mass == pytest.approx(preset_parts.design.body.mass + 4 * module_mass(hip_module(motor)))
+    assert b["hip"].mass > module_mass(coaxial_module(motor)) > 2 * 0.185
     for k in ("link1", "link2", "link3", "link4"):
         assert 0.01 < b[k].mass < 0.06, k
 
@@ -34,7 +38,7 @@ def test_link_mass_is_print_plus_hardware(preset_parts):
     st = preset_parts.settings
     for k in ("link1", "link2", "link3", "link4"):
         printed = preset_parts.parts[f"FL_{k}"].mesh.volume * rho
-        hw = 2 * st.bearing_spec.mass + st.bolt_spec.mass
+        hw = 2 * st.bearing_spec.mass + st.bolt_spec.mass + (st.toe_cap_spec.mass if k == "link2" else 0.0)
         assert preset_parts.bodies[k].mass == pytest.approx(printed + hw, rel=1e-9)
 
 
@@ -43,7 +47,7 @@ def test_wheel_body_is_wheel_plus_servo():
     from tests.mesh.conftest import parts_for
 
     p = parts_for("bennett", 45.0, True)
-    assert p.bodies["wheel"].mass == pytest.approx(MODULE_MASSES["wheel"] + MOTORS["XW540-T140"].mass)
+    assert p.bodies["wheel"].mass == pytest.approx(REPOSITORY_MASSES["wheel"] + MOTORS["XW540-T140"].mass)
     assert p.total_mass() > parts_for("bennett", 45.0, False).total_mass()
     assert "wheel" in p.frames
 

@@ -37,10 +37,18 @@ def test_create_reset_step_no_nan(limb, model, robot_cache):
         assert env.base_pos.shape == (3, 3) and torch.isfinite(env.base_pos).all()
         assert (env.energy > 0).all()
         # torques never leave the motor's envelope (motoring side limited by the speed)
-        motor = MOTORS[env.motor.name]
-        lim = torch.as_tensor(motor.torque_limit(env.limit_vel.numpy()), dtype=torch.float32) * env.stall / motor.stall_torque
+        # the env's motors are robot.xml's: the preset's catalogue motor (torque_scale 1 here)
+        from linkforge.design.presets import for_limb
+
+        motor = MOTORS[for_limb(limb).limb.motor]
+        scale = float(env.cfg["control"]["torque_scale"])
+        if model == "closed":  # the open chain's thigh and knee carry the loop's mapped limits
+            assert torch.allclose(env.stall.float(), torch.full((n_act,), motor.stall_torque * scale))
+            assert torch.allclose(env.no_load.float(), torch.full((n_act,), motor.no_load_speed))
+        stall, w0 = env.stall.float(), env.no_load.float()
+        lim = stall * torch.clip(1.0 - env.limit_vel.abs() / w0, 0.0, 1.0)
         motoring = env.motor_torque * env.limit_vel > 0
-        assert (env.motor_torque.abs() <= env.stall + 1e-5).all()
+        assert (env.motor_torque.abs() <= env.stall.float() + 1e-5).all()
         assert (env.motor_torque.abs()[motoring] <= lim[motoring] + 1e-4).all()
         assert (env.motor_torque.abs() <= env.torque_limit_now + 1e-5).all()
         env.reset()
