@@ -1,0 +1,46 @@
+"""Heightfield parity (issue 11): the shipped flat planar policy walks a flat MuJoCo heightfield, and
+one shifted by half a grid cell, as it walks a plane: forward speed within 5% and falls within 2
+percentage points (64 robots x 10 s at 0.8 m/s). benchmarks/hfield_parity.py prints the same table
+and the variants that miss it (a 6 mm toe: the foot sinks through the heightfield's prism edges)."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from linkforge.rl.env import LinkforgeEnv
+from linkforge.rl.evaluate import evaluate
+from linkforge.rl.policy import eval_config, load_policy
+from linkforge.rl.terrain import Terrain
+from tests.conftest import ROOT
+
+CELL, SIZE = 0.1, 24.0
+
+
+def flat_heightfield(shift: float) -> Terrain:
+    n = int(round(SIZE / CELL)) + 1
+    return Terrain(heights=np.zeros((n, n)), horizontal_scale=CELL, origin=(-SIZE / 2 + shift, -SIZE / 2 + shift),
+                   spawn=np.zeros((1, 1, 3)))
+
+
+def walk(policy, cfg, terrain, cache):
+    c = eval_config(cfg, 64, (0.8, 0.0, 0.0), "flat" if terrain is None else None, 1e6)
+    env = LinkforgeEnv(c, terrain=terrain, cache_dir=cache)
+    try:
+        if terrain is not None:  # the ground really is a heightfield
+            assert mujoco.mjtGeom.mjGEOM_HFIELD in set(env.mj_model.geom_type)
+        env.reset()
+        return evaluate(policy, env, seconds=10.0, warmup_s=2.0)
+    finally:
+        env.close()
+
+
+@pytest.mark.slow
+def test_flat_policy_walks_a_flat_heightfield_as_a_plane(robot_cache):
+    policy, cfg = load_policy(ROOT / "examples" / "policies" / "planar")
+    plane = walk(policy, cfg, None, robot_cache)
+    assert plane["mean_forward_speed"] > 0.6, plane
+    for shift in (0.0, CELL / 2):
+        hf = walk(policy, cfg, flat_heightfield(shift), robot_cache)
+        dv = abs(hf["mean_forward_speed"] - plane["mean_forward_speed"]) / plane["mean_forward_speed"]
+        assert dv <= 0.05, (shift, plane, hf)
+        assert abs(hf["fall_fraction"] - plane["fall_fraction"]) <= 0.02, (shift, plane, hf)
