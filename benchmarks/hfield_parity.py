@@ -25,7 +25,7 @@ import numpy as np
 from linkforge.rl.env import LinkforgeEnv
 from linkforge.rl.evaluate import evaluate
 from linkforge.rl.policy import eval_config, load_policy, make_eval_env
-from linkforge.rl.terrain import Terrain
+from linkforge.terrain import Terrain
 
 SPEED = 0.8  # m/s, the forward command
 CELL = 0.1  # m, the heightfield's grid (legged_gym's horizontal scale)

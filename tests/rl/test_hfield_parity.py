@@ -10,7 +10,7 @@ import pytest
 from linkforge.rl.env import LinkforgeEnv
 from linkforge.rl.evaluate import evaluate
 from linkforge.rl.policy import eval_config, load_policy
-from linkforge.rl.terrain import Terrain
+from linkforge.terrain import Terrain
 from tests.conftest import ROOT
 
 CELL, SIZE = 0.1, 24.0
