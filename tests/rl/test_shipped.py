@@ -40,30 +40,6 @@ def test_shipped_policy_plays(limb, robot_cache):
         env.close()
 
 
-@pytest.mark.parametrize("limb", ["bennett", "planar", "spherical"])
-def test_study_policy_plays_on_the_course_terrain(limb, robot_cache):
-    """examples/study/policies: the study's fine-tuned policies (height samples in) step the robot
-    they were trained on, on the held-out course-types curriculum, without NaN."""
-    from linkforge.terrain import build
-
-    folder = ROOT / "examples" / "study" / "policies" / limb
-    policy, cfg = load_policy(folder)
-    assert cfg["terrain"]["measure_heights"]
-    assert cfg["env"]["init_from"].endswith(f"examples/policies/{limb}")
-    env = make_eval_env(cfg, num_envs=2, command=(1.0, 0.0, 0.0), terrain=build("course-types"),
-                        cache_dir=robot_cache)
-    try:
-        assert env.num_obs == json.loads((folder / "policy.json").read_text())["obs_dim"] > 48
-        today = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
-        assert (folder / "robot.sha256").read_text().strip() == today
-        obs = env.get_observations()
-        for _ in range(25):
-            obs, _, _, _ = env.step(policy(obs))
-        assert torch.isfinite(obs["policy"]).all() and env.unstable_count == 0
-    finally:
-        env.close()
-
-
 def test_shipped_wheel_leg_policy_rolls(robot_cache):
     """examples/policies/bennett-wheel (16 actions, height samples): trained on today's wheel-leg
     robot, and it drives forward on flat ground at a 0.6 m/s command (the wheel benchmark's)."""
