@@ -18,7 +18,7 @@ from pathlib import Path
 
 import torch
 
-from linkforge.rl.runner import latest_checkpoint
+from linkforge.rl.checkpoints import latest_checkpoint
 from linkforge.rl.warmstart import WEIGHTS, weights_only
 
 

@@ -192,7 +192,7 @@ def init_source(tcfg: dict, limb: str) -> Path | None:
 
 
 def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool = False) -> Stage:
-    from linkforge.rl.runner import latest_checkpoint
+    from linkforge.rl.checkpoints import latest_checkpoint
 
     run_dir = root / "train" / limb
     iters = int(tcfg["iterations"])

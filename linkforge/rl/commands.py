@@ -64,7 +64,7 @@ def check_policy_source(path: Path, what: str = "policy") -> None:
     """What `play`, `export-policy` and `bench --policy` accept (a run, a checkpoint, a policy
     folder or a TorchScript file), read once before any work: a bad file is one line naming it."""
     from linkforge.inputs import InputFileError, load_torchscript
-    from linkforge.rl.runner import latest_checkpoint
+    from linkforge.rl.checkpoints import latest_checkpoint
 
     p = Path(path)
     if not p.exists():
@@ -193,8 +193,8 @@ def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device,
                         threads, init_from):
     """Everything `train` reads or writes, checked before the robot is built."""
     from linkforge.export.writer import check_output_dir, output_kinds
+    from linkforge.rl.checkpoints import latest_checkpoint
     from linkforge.rl.config import load_config
-    from linkforge.rl.runner import latest_checkpoint
 
     check_device(device)
     if resume and (out / "config.json").is_file():

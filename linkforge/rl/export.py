@@ -14,8 +14,8 @@ from pathlib import Path
 
 import torch
 
+from linkforge.rl.checkpoints import RunError, atomic_torch_save, atomic_write_text
 from linkforge.rl.policy import _resolve, actor_from_checkpoint
-from linkforge.rl.runner import RunError, atomic_torch_save, atomic_write_text
 
 log = logging.getLogger(__name__)
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import torch
 
-from linkforge.rl.runner import RunError, latest_checkpoint
+from linkforge.rl.checkpoints import RunError, latest_checkpoint
 
 log = logging.getLogger(__name__)
 

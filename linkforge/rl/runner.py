@@ -22,13 +22,9 @@ from pathlib import Path
 
 import torch
 
-from linkforge.errors import LinkforgeError
+from linkforge.rl.checkpoints import RunError, atomic_torch_save, atomic_write_text, latest_checkpoint
 
 log = logging.getLogger(__name__)
-
-
-class RunError(LinkforgeError):
-    """A run directory is missing or does not hold what was asked for."""
 
 
 def rsl_train_cfg(cfg: dict) -> dict:
@@ -36,30 +32,6 @@ def rsl_train_cfg(cfg: dict) -> dict:
     t.setdefault("logger", "tensorboard")
     t["check_for_nan"] = True
     return t
-
-
-def atomic_torch_save(obj, path: Path) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    torch.save(obj, tmp)
-    with open(tmp, "rb") as fh:
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
-def latest_checkpoint(run_dir: Path) -> Path | None:
-    ck = Path(run_dir) / "checkpoints"
-    files = sorted(ck.glob("model_*.pt"), key=lambda p: int(p.stem.split("_")[1]))
-    return files[-1] if files else None
 
 
 class Trainer:

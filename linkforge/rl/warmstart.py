@@ -18,7 +18,7 @@ from pathlib import Path
 
 import torch
 
-from linkforge.rl.runner import RunError, latest_checkpoint
+from linkforge.rl.checkpoints import RunError, latest_checkpoint
 
 WEIGHTS = "weights.pt"
 _KEYS = ("actor_state_dict", "critic_state_dict")

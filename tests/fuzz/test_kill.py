@@ -38,16 +38,6 @@ def _kill_at(cmd, marker: str, nth: int, extra: float, sig, env, cwd, stream="st
     return p.returncode, out, err
 
 
-def _signal_unless_done(p, sig, after: float) -> None:
-    """Send sig `after` seconds from now, unless the process has ended by then."""
-    deadline = time.monotonic() + after
-    while time.monotonic() < deadline:
-        if p.poll() is not None:
-            return
-        time.sleep(0.05)
-    p.send_signal(sig)
-
-
 @pytest.fixture
 def env(tmp_path):
     return dict(os.environ, LINKFORGE_CACHE=str(tmp_path / "cache"), MUJOCO_GL="osmesa")
@@ -139,24 +129,22 @@ def test_killed_benchmark_leaves_nothing_partial(tmp_path, warm_cache, sig, seed
     out = tmp_path / "bench"
     args = ["bench", "traverse", "--limbs", "bennett", "--policy", f"bennett={warm_cache / 'warm'}", "--robots", "2",
             "--direction", "forward", "--time-limit", "2", "--out", out]
-    p = subprocess.Popen(_linkforge(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                         cwd=tmp_path)
-    _signal_unless_done(p, sig, random.Random(seed).uniform(1.0, 6.0))
-    _, err = p.communicate(timeout=300)
+    # after its first progress line (the benchmark has started), a random moment later
+    rc, _, err = _kill_at(_linkforge(*args), "  ", 1, random.Random(seed).uniform(0.0, 1.5), sig, env, tmp_path,
+                          stream="stderr")
     names = sorted(n.name for n in tmp_path.iterdir())
-    if p.returncode != 0:  # killed before it finished (a fast machine may finish first: then it must be whole)
-        assert not out.exists(), names
+    # all or nothing: either the output is not there, or it is whole (the kill came after it was moved into place)
+    if rc != 0 and not out.exists():
         if sig == signal.SIGTERM:
-            # 143 once linkforge's handler is in place; -15 only if the signal came during interpreter start-up
-            assert p.returncode in (143, -15), (p.returncode, err)
-            assert p.returncode == -15 or err.strip().endswith("linkforge: terminated"), err
-            assert names == [], names  # either way nothing is left behind
+            assert rc == 143 and "linkforge: terminated" in err, (rc, err[-2000:])
+            assert names == [], names
         else:
             assert all(n.startswith(".bench.linkforge-staging-") for n in names), names
         r = subprocess.run(_linkforge(*args), capture_output=True, text=True, env=env, cwd=tmp_path, timeout=600)
         assert r.returncode == 0, r.stderr[-2000:]
     assert sorted(n.name for n in tmp_path.iterdir()) == ["bench"]
-    assert {"results.json", "results.csv", "report.md"} <= {n.name for n in out.iterdir()}
+    assert {n.name for n in out.iterdir()} == {"results.json", "results.csv", "trajectories.png", "speed.png",
+                                               "cot.png", "report.md"}
     json.loads((out / "results.json").read_text())
 
 

@@ -8,7 +8,7 @@ import torch
 from click.testing import CliRunner
 
 from linkforge.cli import cli
-from linkforge.rl.runner import RunError
+from linkforge.rl.checkpoints import RunError
 from linkforge.rl.warmstart import widen_state
 
 
