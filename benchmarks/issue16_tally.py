@@ -21,7 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.fuzz.cases import CASES, Fixtures, prepare, restore_permissions, snapshot, verdict  # noqa: E402
+from tests.fuzz.cases import CASES, Fixtures, run_case  # noqa: E402
 
 AGAINST: list[str] = []
 
@@ -58,13 +58,7 @@ def main() -> int:
             ws = tmp / f"case{i}"
             ws.mkdir()
             t0 = time.time()
-            try:
-                args, cwd = prepare(case, ws, fx)
-                before = snapshot(ws)
-                rc, out, err = invoke(args, cwd)
-                problem = verdict(case, ws, before, rc, out, err)
-            finally:
-                restore_permissions(ws)
+            rc, out, err, problem = run_case(case, ws, fx, invoke)
             rows.append({"case": case.name, "group": case.group, "exit": rc,
                          "result": "ok" if problem is None else "FAIL", "why": problem or "",
                          "stderr": err.strip().splitlines()[-1][:200] if err.strip() else "",

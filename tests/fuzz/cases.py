@@ -355,6 +355,18 @@ CASES: list[Case] = [
 ]
 
 
+def run_case(case, ws: Path, fx, invoke) -> tuple[int, str, str, str | None]:
+    """Prepare `case` in the empty folder `ws`, run it with `invoke(args, cwd)`, and judge it:
+    (exit code, stdout, stderr, None or what is wrong)."""
+    try:
+        args, cwd = prepare(case, ws, fx)
+        before = snapshot(ws)
+        rc, out, err = invoke(args, cwd)
+        return rc, out, err, verdict(case, ws, before, rc, out, err)
+    finally:
+        restore_permissions(ws)
+
+
 def _assert(ok, msg):
     assert ok, msg
 

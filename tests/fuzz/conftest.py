@@ -1,5 +1,5 @@
 """Fixtures for the fuzz, corpus and kill suites: one build and one tiny training run per session,
-the robot cache under pytest's temporary directory, and an in-process CLI runner."""
+and an in-process CLI runner (the robot cache is the session's own, set by tests/conftest.py)."""
 
 from __future__ import annotations
 
@@ -28,17 +28,6 @@ def invoke(args, cwd: Path | None = None):
 
 
 @pytest.fixture(scope="session")
-def fuzz_cache(tmp_path_factory):
-    return tmp_path_factory.mktemp("fuzz-cache")
-
-
-@pytest.fixture(autouse=True)
-def _cache_under_tmp(monkeypatch, fuzz_cache):
-    monkeypatch.setenv("LINKFORGE_CACHE", str(fuzz_cache))
-    monkeypatch.setenv("MUJOCO_GL", "osmesa")
-
-
-@pytest.fixture(scope="session")
-def fixtures(tmp_path_factory, fuzz_cache):
-    os.environ["LINKFORGE_CACHE"] = str(fuzz_cache)
+def fixtures(tmp_path_factory):
+    # the robot cache is the session's own (tests/conftest.py sets LINKFORGE_CACHE before any test runs)
     return Fixtures(tmp_path_factory.mktemp("fuzz-fixtures"), invoke)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.fuzz.cases import CASES, prepare, restore_permissions, snapshot, verdict
+from tests.fuzz.cases import CASES, run_case
 from tests.fuzz.conftest import invoke
 
 
@@ -16,11 +16,5 @@ def test_issue16_case(case, tmp_path, fixtures):
         pytest.skip(why)
     ws = tmp_path / "ws"
     ws.mkdir()
-    try:
-        args, cwd = prepare(case, ws, fixtures)
-        before = snapshot(ws)
-        rc, out, err = invoke(args, cwd)
-        problem = verdict(case, ws, before, rc, out, err)
-    finally:
-        restore_permissions(ws)
+    _, _, err, problem = run_case(case, ws, fixtures, invoke)
     assert problem is None, f"{case.name}: {problem}\nstderr: {err[-2000:]}"
