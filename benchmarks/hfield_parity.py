@@ -1,6 +1,7 @@
 """Heightfield parity: one flat-terrain policy on a plane, on an all-zero MuJoCo heightfield, and on
-the same heightfield shifted by half a grid cell. The issue-11 target: forward speed within 5% and
-falls within 2 percentage points of the plane's (64 robots x 10 s at a 0.8 m/s command).
+the same heightfield shifted by half a grid cell. The issue-11 target: speed within 5% and falls within
+2 percentage points of the plane's (64 robots x 10 s at a 0.8 m/s command; also forward and sideways at
+the traverse benchmark's 1 m/s with --speed 1 --direction sideways).
 
 It also counts, at rest, the contacts one foot ball makes with each surface at three places of the
 grid (inside a triangle, on a cell edge, on a grid vertex), and can rerun the walk on variants of the
@@ -25,6 +26,7 @@ import numpy as np
 from linkforge.rl.env import LinkforgeEnv
 from linkforge.rl.evaluate import evaluate
 from linkforge.rl.policy import eval_config, load_policy, make_eval_env
+from linkforge.rl.scene import HFIELD_DISABLE
 from linkforge.terrain import Terrain
 
 SPEED = 0.8  # m/s, the forward command
@@ -46,21 +48,24 @@ def surface(name: str) -> Terrain | None:
 
 
 def walk(policy, cfg: dict, terrain: Terrain | None, robots: int, seconds: float, robot_xml=None,
-         threads: int = 0) -> dict:
-    """Mean forward speed and falls of `robots` robots walking for `seconds` on `terrain` (None: plane)."""
-    c = eval_config(cfg, robots, (SPEED, 0.0, 0.0), "flat" if terrain is None else None, 1e6)
+         threads: int = 0, command=(SPEED, 0.0)) -> dict:
+    """Mean speed along the command and falls of `robots` robots walking for `seconds` on `terrain` (None: plane)."""
+    c = eval_config(cfg, robots, (command[0], command[1], 0.0), "flat" if terrain is None else None, 1e6)
     c["env"]["nthread"] = threads
     env = LinkforgeEnv(c, terrain=terrain, robot_xml=robot_xml)
     try:
         env.reset()
-        return evaluate(policy, env, seconds=seconds, warmup_s=2.0)
+        r = evaluate(policy, env, seconds=seconds, warmup_s=2.0)
     finally:
         env.close()
+    r["speed"] = r["mean_lateral_speed"] if abs(command[1]) > abs(command[0]) else r["mean_forward_speed"]
+    return r
 
 
-def parity(policy, cfg: dict, robots: int = 64, seconds: float = 10.0, robot_xml=None, threads: int = 0) -> dict:
+def parity(policy, cfg: dict, robots: int = 64, seconds: float = 10.0, robot_xml=None, threads: int = 0,
+           command=(SPEED, 0.0)) -> dict:
     """{surface: walk result} for the three surfaces."""
-    return {s: walk(policy, cfg, surface(s), robots, seconds, robot_xml, threads) for s in SURFACES}
+    return {s: walk(policy, cfg, surface(s), robots, seconds, robot_xml, threads, command) for s in SURFACES}
 
 
 def contacts_at_rest(robot_xml: str) -> dict[str, int]:
@@ -81,6 +86,8 @@ def contacts_at_rest(robot_xml: str) -> dict[str, int]:
             xml = (f'<mujoco>{asset}<worldbody>{ground}<body pos="{x} {y} {r - 0.001}"><freejoint/>'
                    f'<geom type="sphere" size="{r}"/></body></worldbody></mujoco>')
             m = mujoco.MjModel.from_xml_string(xml)
+            if sname != "plane":
+                m.opt.disableflags |= HFIELD_DISABLE  # as the env's scenes (linkforge.rl.scene.add_ground)
             d = mujoco.MjData(m)
             mujoco.mj_forward(m, d)
             out[f"{sname}, {where}"] = int(d.ncon)
@@ -110,9 +117,9 @@ def _row(label: str, res: dict) -> str:
     cells = [label]
     for s in SURFACES:
         r = res[s]
-        cells.append(f"{r['mean_forward_speed']:.3f} m/s, {r['falls']}/{r['robots']} falls")
+        cells.append(f"{r['speed']:.3f} m/s, {r['falls']}/{r['robots']} falls")
     for s in SURFACES[1:]:
-        dv = (res[s]["mean_forward_speed"] - p["mean_forward_speed"]) / max(abs(p["mean_forward_speed"]), 1e-9)
+        dv = (res[s]["speed"] - p["speed"]) / max(abs(p["speed"]), 1e-9)
         dfall = 100.0 * (res[s]["fall_fraction"] - p["fall_fraction"])
         cells.append(f"{100 * dv:+.1f}% / {dfall:+.1f} pp")
     return "| " + " | ".join(cells) + " |"
@@ -124,16 +131,20 @@ def main(argv=None) -> None:
     ap.add_argument("--robots", type=int, default=64)
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--threads", type=int, default=0, help="physics threads (0: all cores)")
+    ap.add_argument("--speed", type=float, default=SPEED, help="commanded speed, m/s")
+    ap.add_argument("--direction", choices=("forward", "sideways"), default="forward",
+                    help="command along the robot's x (forward) or y (sideways, to its left)")
     ap.add_argument("--toe", type=float, action="append", default=[],
                     help="also walk a copy of the robot with this foot-ball radius, m (repeatable)")
     ap.add_argument("--links-off-ground", action="store_true",
                     help="also walk copies whose links' collision geoms do not touch the ground")
     a = ap.parse_args(argv)
+    command = (a.speed, 0.0) if a.direction == "forward" else (0.0, a.speed)
     policy, cfg = load_policy(a.policy)
     env = make_eval_env(cfg, num_envs=1)
     built = env.robot_xml
     env.close()
-    print(f"policy {a.policy} ({cfg['env']['limb']}), {a.robots} robots x {a.seconds:g} s at {SPEED} m/s")
+    print(f"policy {a.policy} ({cfg['env']['limb']}), {a.robots} robots x {a.seconds:g} s at {a.speed:g} m/s {a.direction}")
     print(f"robot {built}\n")
     print("| robot | " + " | ".join(SURFACES) + " | heightfield vs plane (speed / falls) | shifted vs plane |")
     print("|---" * (2 + len(SURFACES) + 1) + "|")
@@ -147,7 +158,7 @@ def main(argv=None) -> None:
             for toe in a.toe:
                 runs.append((f"toe r {toe * 1000:g} mm, links off", variant_xml(built, Path(tmp), toe, True)))
         for label, xml in runs:
-            res = parity(policy, cfg, a.robots, a.seconds, xml, a.threads)
+            res = parity(policy, cfg, a.robots, a.seconds, xml, a.threads, command)
             print(_row(label, res), flush=True)
     print(f"\n({time.time() - t0:.0f} s)\n\ncontacts of one foot ball resting 1 mm deep (as built):")
     for k, v in contacts_at_rest(built).items():

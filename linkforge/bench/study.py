@@ -43,7 +43,7 @@ PRESETS: dict = {
             "terrain": "course-types",  # held out from the course: linkforge.terrain.grid
             "model": "closed",
             "envs": 512,  # the rl package's per-limb configs (sized for 2 cores)
-            "iterations": 300,
+            "iterations": 400,  # ~25 min per limb on 2 cores: the three limbs and the benchmark in < 2 h
             "backend": "mujoco",
             "device": "cpu",
             # warm start: "shipped" fine-tunes examples/policies/<limb> (the flat-terrain policies), a

@@ -106,6 +106,10 @@ def _add_contact_sensor(spec, name: str, objtype, objname: str, data: str, reduc
     return s
 
 
+# MuJoCo option flags a heightfield scene disables (see add_ground).
+HFIELD_DISABLE = int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
+
+
 def add_ground(spec: mujoco.MjSpec, terrain: Terrain, friction: float = 1.0):
     """The terrain as a plane (flat) or a heightfield geom named "terrain" matching terrain.height_at."""
     wb = spec.worldbody
@@ -131,6 +135,12 @@ def add_ground(spec: mujoco.MjSpec, terrain: Terrain, friction: float = 1.0):
         g.type = mujoco.mjtGeom.mjGEOM_HFIELD
         g.hfieldname = GROUND
         g.pos = [terrain.origin[0] + ex / 2, terrain.origin[1] + ey / 2, lo]
+        # MuJoCo collides a convex geom with a heightfield prism by prism; with its native CCD (the default
+        # since 3.x) the ball toes sink and catch on the flat grid (the shipped Bennett policy falls in 16
+        # of 16 runs walking sideways on an all-zero heightfield, 0 on a plane); libccd's MPR does not
+        # (0 of 16). Only heightfield (and mesh) pairs take this path: plane, sphere, capsule and box pairs
+        # have analytic colliders, so plane scenes are unchanged. benchmarks/hfield_parity.py measures it.
+        spec.option.disableflags |= HFIELD_DISABLE
     g.friction = [friction, 0.005, 0.0001]
     g.contype = 1
     g.conaffinity = 1
