@@ -221,6 +221,17 @@ def _block_table(results: dict, key: str, unit: str, digits: int) -> list[str]:
     return lines
 
 
+def _crossed_table(results: dict) -> list[str]:
+    """Per run and block: how many robots crossed it (the course's per-terrain success)."""
+    names = results["course"]["block_names"]
+    lines = ["| limb | direction | " + " | ".join(names) + " |", "|---|---|" + "---|" * len(names)]
+    for run in results["runs"].values():
+        s = run["summary"]
+        cells = [f"{s['blocks'][n]['crossed']}/{s['robots']}" for n in names]
+        lines.append(f"| {run['limb']} | {run['direction']} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def render(results: dict, plots: list[str] | None = None) -> str:
     """The report as markdown."""
     cl = claims(results)
@@ -276,6 +287,7 @@ def render(results: dict, plots: list[str] | None = None) -> str:
 
         lines.append(f"| {run['limb']} | {run['direction']} | `{run['policy']}` | {run['mass']:.3f} | "
                      f"{s['completed']}/{s['robots']} | {f(s['progress'], 1)} | {f(s['time'], 1)} | {f(s['energy'], 0)} | {f(s['cot'], 3)} |")
+    lines += ["", "### Robots crossing each block", ""] + _crossed_table(results)
     lines += ["", "### Speed per block (m/s, mean ± 95% CI half-width)", ""] + _block_table(results, "speed", "", 3)
     lines += ["", "### COT per block (mean ± 95% CI half-width)", ""] + _block_table(results, "cot", "", 3)
     lines += ["", "### Energy per block (J)", ""] + _block_table(results, "energy", "", 1)

@@ -75,3 +75,17 @@ def test_spherical_slope_failure_needs_a_contrast():
     for lb in ("bennett", "planar"):  # nobody climbs: the failure is no contrast
         res["runs"][f"{lb}/sideways"]["summary"]["blocks"]["slope"]["crossed"] = 0
     assert _verdicts(res)["spherical fails the slope sideways"] == NOT
+
+
+def test_crossings_per_block_are_tabled():
+    from linkforge.bench.report import render
+
+    results = synthetic_results(PAPER_LIKE)
+    md = render(results)
+    table = md.split("### Robots crossing each block")[1].split("###")[0]
+    sph = results["runs"]["spherical/sideways"]["summary"]
+    row = next(line for line in table.splitlines() if line.startswith("| spherical | sideways |"))
+    cells = [c.strip() for c in row.strip("|").split("|")][2:]
+    names = results["course"]["block_names"]
+    assert cells == [f"{sph['blocks'][n]['crossed']}/{sph['robots']}" for n in names]
+    assert cells[-1] != f"{sph['robots']}/{sph['robots']}"  # robot 0 fell in the slope block
