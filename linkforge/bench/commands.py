@@ -12,6 +12,7 @@ from pathlib import Path
 
 import click
 
+from linkforge.bench.steering import HEADING_GAIN
 from linkforge.cli_types import Bounded, check_device, seed_type
 
 ROBOTS = Bounded("robots", 1, 10000, integer=True)
@@ -53,12 +54,14 @@ def bench():
               help="A robot gaining < 0.25 m in this many seconds is stuck and stops (0: never).")
 @click.option("--speed", "command_speed", type=Bounded("speed", 0, 2, lo_open=True, unit="m/s"), default=1.0,
               show_default=True, help="Commanded speed, m/s.")
+@click.option("--heading-gain", type=Bounded("heading-gain", 0, 20, lo_open=True, unit="/s"), default=HEADING_GAIN,
+              show_default=True, help="Steering: yaw rate = gain x heading error (training samples with 0.5).")
 @click.option("--device", default="cpu", show_default=True, help="Torch device of the env and policy.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("bench/traverse"), show_default=True,
               help="Output directory (written atomically).")
 @click.option("--force", is_flag=True, help="Replace an existing output directory.")
-def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, stall_time, command_speed, device, out,
-             force):
+def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, stall_time, command_speed, heading_gain,
+             device, out, force):
     """The paper's traverse course: flat, flat, slope, rough slope (4 x 6 m), commanded 1 m/s.
 
     Writes results.json, results.csv, trajectories.png, speed.png, cot.png and report.md.
@@ -87,7 +90,7 @@ def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, 
                        directions=parse_directions(direction), seed=seed, course_seed=course_seed, out=out,
                        time_limit=time_limit,
                        command_speed=command_speed, force=force, device=device, command_line=_command_line(),
-                       progress=_say, stall_time=stall_time)
+                       progress=_say, stall_time=stall_time, heading_gain=heading_gain)
     _summary(res, out)
 
 

@@ -243,7 +243,8 @@ def render(results: dict, plots: list[str] | None = None) -> str:
         f"({' / '.join(f'{x:g}' for x in np.diff(results['course']['edges']))} m), commanded "
         f"{meta['command_speed']:g} m/s, {meta['robots']} robots per limb and direction from the same pose, "
         f"time limit {meta['time_limit']:g} s (a robot gaining under 0.25 m in {meta.get('stall_time', 0):g} s "
-        f"is stuck and stops), simulation seed {meta['seed']}, course seed {results['course'].get('seed', 'n/a')} "
+        f"is stuck and stops), heading held at 0 by a yaw-rate command of {meta.get('heading_gain', 0.5):g} /s per rad "
+        f"of heading error, simulation seed {meta['seed']}, course seed {results['course'].get('seed', 'n/a')} "
         f"(the rough block's surface). Figures are means over robots with "
         f"95% t-intervals; completion time and total energy over the robots that completed, block figures "
         f"over the robots that crossed the block.",

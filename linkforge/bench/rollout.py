@@ -22,8 +22,11 @@ from linkforge.bench.errors import BenchError, PolicyNotFoundError
 log = logging.getLogger(__name__)
 
 
-def bench_config(cfg: dict, robots: int, seed: int, duration: float, command, device: str = "cpu") -> dict:
-    """The policy's training config adapted to a benchmark trial (see the module docstring)."""
+def bench_config(cfg: dict, robots: int, seed: int, duration: float, command, device: str = "cpu",
+                 heading_gain: float | None = None) -> dict:
+    """The policy's training config adapted to a benchmark trial (see the module docstring).
+    heading_gain: the heading controller's gain (yaw rate per rad of heading error); None keeps the
+    training config's."""
     c = copy.deepcopy(cfg)
     c["env"]["num_envs"] = int(robots)
     c["env"]["seed"] = int(seed)
@@ -40,6 +43,8 @@ def bench_config(cfg: dict, robots: int, seed: int, duration: float, command, de
     c["commands"]["fixed"] = [float(command[0]), float(command[1]), float(command[2])]
     c["commands"]["heading_command"] = True
     c["commands"]["resampling_time"] = 1.0e9
+    if heading_gain is not None:
+        c["commands"]["heading_gain"] = float(heading_gain)
     return c
 
 
@@ -59,7 +64,8 @@ def model_mass(env) -> float:
 
 
 def rollout(policy_path: Path, terrain, command, robots: int, duration: float, seed: int = 0,
-            limb: str | None = None, device: str = "cpu", stop=None, cache_dir=None, on_env=None) -> dict:
+            limb: str | None = None, device: str = "cpu", stop=None, cache_dir=None, on_env=None,
+            heading_gain: float | None = None) -> dict:
     """Step `robots` robots for `duration` seconds, or until every robot was terminated or marked
     done by `stop(pos)` (called after each step with the (N, 3) base positions).
 
@@ -74,7 +80,7 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
     policy, cfg = load(policy_path, device)
     if limb is not None and cfg["env"]["limb"] != limb:
         raise BenchError(f"policy {str(policy_path)!r} was trained for limb {cfg['env']['limb']!r}, not {limb!r}")
-    cfg = bench_config(cfg, robots, seed, duration, command, device)
+    cfg = bench_config(cfg, robots, seed, duration, command, device, heading_gain)
     t0 = time.time()
     env = LinkforgeEnv(cfg, terrain=terrain, cache_dir=cache_dir)
     if on_env is not None:
@@ -117,7 +123,8 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
 
 
 def run_course(policy_path: Path, *, limb: str, spec, direction: str, robots: int, seed: int, time_limit: float,
-               command_speed: float = 1.0, device: str = "cpu", cache_dir=None, stall_time: float = 20.0) -> dict:
+               command_speed: float = 1.0, device: str = "cpu", cache_dir=None, stall_time: float = 20.0,
+               heading_gain: float | None = None) -> dict:
     """One (limb, direction) trial on the traverse course.
 
     The trial ends once every robot finished, fell, or stalled: a robot that gained less than 0.25 m
@@ -142,7 +149,8 @@ def run_course(policy_path: Path, *, limb: str, spec, direction: str, robots: in
 
     dt_holder = [0.02]
     out = rollout(policy_path, terrain, command, robots, time_limit, seed=seed, limb=limb, device=device,
-                  stop=finished_or_stalled, cache_dir=cache_dir, on_env=lambda env: dt_holder.__setitem__(0, env.dt))
+                  stop=finished_or_stalled, cache_dir=cache_dir, on_env=lambda env: dt_holder.__setitem__(0, env.dt),
+                  heading_gain=heading_gain)
     out["start_xy"] = (0.0, 0.0)
     log.info("%s %s: %d steps in %.1f s", limb, direction, len(out["energy_steps"]), out["wall_s"])
     return out

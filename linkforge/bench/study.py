@@ -29,6 +29,7 @@ from pathlib import Path
 import tomllib
 
 from linkforge.bench.errors import BenchError
+from linkforge.bench.steering import HEADING_GAIN
 from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
 from linkforge.export.writer import write_atomic
 from linkforge.terrain.course import COURSE_SEED
@@ -53,7 +54,7 @@ PRESETS: dict = {
             "limb": {},  # per-limb overrides, e.g. {"planar": {"rewards": {...}}}
         },
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
-                     "stall_time": 20.0, "course_seed": COURSE_SEED},
+                     "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN},
         "wheel": {"enabled": False, "terrain": "rough", "iterations": 300, "robots": 10, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -73,7 +74,7 @@ PRESETS: dict = {
             "limb": {},
         },
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
-                     "stall_time": 20.0, "course_seed": COURSE_SEED},
+                     "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN},
         "wheel": {"enabled": True, "terrain": "rough", "iterations": 1500, "robots": 30, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -159,6 +160,9 @@ def _validate(cfg: dict) -> None:
     cs = cfg["traverse"].get("course_seed", COURSE_SEED)
     if not (isinstance(cs, int) and cs >= 0):
         raise BenchError(f"traverse course_seed = {cs!r} is invalid: it must be an integer >= 0")
+    hg = cfg["traverse"].get("heading_gain", HEADING_GAIN)
+    if not (isinstance(hg, (int, float)) and not isinstance(hg, bool) and 0 < hg <= 20):
+        raise BenchError(f"traverse heading_gain = {hg!r} is invalid: it must lie in (0, 20] /s")
 
 
 # --------------------------------------------------------------------------------------- stages
@@ -256,6 +260,7 @@ def _traverse_stage(root: Path, cfg: dict) -> Stage:
                      robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
                      out=root / "traverse", time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
                      stall_time=float(tv.get("stall_time", 20.0)), course_seed=int(tv.get("course_seed", COURSE_SEED)),
+                     heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
                      force=True,
                      command_line=cfg.get("_command_line", "linkforge study"),
                      cache_dir=root / "cache")

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from linkforge.bench.errors import BenchError
 from linkforge.bench.records import CSV_FIELDS, DIRECTIONS, csv_rows, measure_run
+from linkforge.bench.steering import HEADING_GAIN
 from linkforge.terrain.course import COURSE_SEED, CourseSpec, build_course, heights_sha256
 
 log = logging.getLogger(__name__)
@@ -137,6 +138,7 @@ def run_traverse(
     progress: Callable[[str], None] | None = None,
     cache_dir: Path | None = None,
     stall_time: float = 20.0,
+    heading_gain: float = HEADING_GAIN,
 ) -> dict:
     """Run the benchmark and write its outputs into `out`; returns the results document.
 
@@ -154,6 +156,8 @@ def run_traverse(
         raise BenchError(f"time-limit = {time_limit!r} s is invalid: it must be > 0 s")
     if not (stall_time >= 0):
         raise BenchError(f"stall-time = {stall_time!r} s is invalid: it must be >= 0 s (0: never)")
+    if not (0 < heading_gain <= 20.0):
+        raise BenchError(f"heading-gain = {heading_gain!r} /s is invalid: it must lie in (0, 20] /s")
     if not (0 < command_speed <= 2.0):
         raise BenchError(f"command speed = {command_speed!r} m/s is invalid: it must lie in (0, 2] m/s")
     for d in directions:
@@ -174,7 +178,7 @@ def run_traverse(
             say(f"{limb} {d}: {robots} robots, up to {time_limit:g} s")
             raw = run_course(pol[limb], limb=limb, spec=spec, direction=d, robots=robots, seed=seed,
                              time_limit=time_limit, command_speed=command_speed, device=device,
-                             cache_dir=cache_dir, stall_time=stall_time)
+                             cache_dir=cache_dir, stall_time=stall_time, heading_gain=heading_gain)
             run = measure_run(limb=limb, direction=d, policy=_display(pol[limb]), mass=raw["mass"], dt=raw["dt"],
                               edges=spec.edges, block_names=spec.block_names, pos=raw["pos"],
                               energy_steps=raw["energy_steps"], terminated=raw["terminated"],
@@ -190,7 +194,7 @@ def run_traverse(
     results = {
         "course": course_doc(spec),
         "meta": {"command_speed": command_speed, "robots": robots, "time_limit": time_limit, "seed": seed,
-                 "course_seed": spec.seed,
+                 "course_seed": spec.seed, "heading_gain": heading_gain,
                  "stall_time": stall_time, "directions": list(directions), "limbs": limbs, "command": command_line or "run_traverse()",
                  "linkforge_version": __version__, "wall_time_s": time.time() - t0,
                  "machine": f"{platform.machine()} {platform.system()}, {_cpus()} CPU cores, device {device}"},

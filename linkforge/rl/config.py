@@ -81,6 +81,7 @@ DEFAULTS: dict = {
     "commands": {
         "resampling_time": 10.0,  # s
         "heading_command": True,  # yaw rate from the heading error
+        "heading_gain": 0.5,  # 1/s: yaw rate = clip(gain x heading error, -1, 1) (legged_gym's 0.5)
         "lin_vel_x": [-1.0, 1.0],  # m/s
         "lin_vel_y": [-1.0, 1.0],  # m/s
         "ang_vel_yaw": [-1.0, 1.0],  # rad/s (when heading_command is off)

@@ -50,8 +50,8 @@ class VelocityCommands:
         self.commands[ids, :2] *= (~small).float().unsqueeze(1)
 
     def update_yaw_rate(self, yaw: torch.Tensor) -> None:
-        """Heading mode: yaw rate = clip(0.5 * wrapped heading error, -1, 1) (legged_gym)."""
+        """Heading mode: yaw rate = clip(heading_gain * wrapped heading error, -1, 1) (legged_gym: gain 0.5)."""
         if not self.cfg["heading_command"]:
             return
         err = torch.remainder(self.heading - yaw + math.pi, 2 * math.pi) - math.pi
-        self.commands[:, 2] = torch.clip(0.5 * err, -1.0, 1.0)
+        self.commands[:, 2] = torch.clip(float(self.cfg.get("heading_gain", 0.5)) * err, -1.0, 1.0)

@@ -89,3 +89,11 @@ def test_crossings_per_block_are_tabled():
     names = results["course"]["block_names"]
     assert cells == [f"{sph['blocks'][n]['crossed']}/{sph['robots']}" for n in names]
     assert cells[-1] != f"{sph['robots']}/{sph['robots']}"  # robot 0 fell in the slope block
+
+
+def test_report_names_the_heading_gain():
+    from linkforge.bench.report import render
+
+    results = synthetic_results(PAPER_LIKE)
+    results["meta"]["heading_gain"] = 2.0
+    assert "yaw-rate command of 2 /s per rad" in render(results)

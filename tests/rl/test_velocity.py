@@ -55,3 +55,21 @@ def test_the_benchmarks_sideways_command_holds_heading_zero():
     vc.update_yaw_rate(torch.tensor([0.0, 0.2]))
     assert vc.commands[:, :2].tolist() == [[0.0, 1.0], [0.0, 1.0]] and vc.heading.tolist() == [0.0, 0.0]
     assert float(vc.commands[0, 2]) == 0.0 and float(vc.commands[1, 2]) == pytest.approx(-0.1)
+
+
+def test_the_traverse_benchmark_steers_with_its_own_heading_gain():
+    from linkforge.bench.rollout import bench_config
+    from linkforge.bench.steering import HEADING_GAIN
+
+    base = load_config("bennett")
+    assert base["commands"]["heading_gain"] == 0.5  # training: legged_gym's
+    cfg = bench_config(base, robots=1, seed=0, duration=1.0, command=(0.0, 1.0, 0.0), heading_gain=HEADING_GAIN)
+    assert base["commands"]["heading_gain"] == 0.5  # the policy's config is not changed
+    vc = VelocityCommands(1, cfg["commands"], "cpu", torch.Generator().manual_seed(0))
+    vc.resample(torch.arange(1))
+    vc.update_yaw_rate(torch.tensor([0.2]))
+    assert float(vc.commands[0, 2]) == pytest.approx(-0.2 * HEADING_GAIN)
+    old = {k: v for k, v in base["commands"].items() if k != "heading_gain"}  # a config from before the key
+    vo = VelocityCommands(1, old, "cpu", torch.Generator().manual_seed(0))
+    vo.update_yaw_rate(torch.tensor([0.2]))
+    assert float(vo.commands[0, 2]) == pytest.approx(-0.1)
