@@ -29,8 +29,8 @@ from pathlib import Path
 import tomllib
 
 from linkforge.bench.errors import BenchError
-from linkforge.bench.steering import HEADING_GAIN
 from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
+from linkforge.bench.steering import HEADING_GAIN
 from linkforge.export.writer import write_atomic
 from linkforge.terrain.course import COURSE_SEED
 
