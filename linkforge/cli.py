@@ -17,6 +17,10 @@ from pathlib import Path
 import click
 
 from linkforge import __version__
+from linkforge.cli_design import Number as _Number
+from linkforge.cli_design import design_options as _design_options
+from linkforge.cli_design import make_design as _make_design
+from linkforge.cli_design import variant_options
 from linkforge.errors import LinkforgeError
 
 LAZY_COMMANDS = {
@@ -157,62 +161,6 @@ def cli(debug):
     """
 
 
-class _Number(click.ParamType):
-    """A float (or int) option whose parse error names the parameter, the value and the valid range."""
-
-    name = "number"
-
-    def __init__(self, param: str, valid: str, integer: bool = False):
-        self.param, self.valid, self.integer = param, valid, integer
-        self.name = "integer" if integer else "number"
-
-    def convert(self, value, param, ctx):
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return int(value) if self.integer else float(value)
-        try:
-            return int(value) if self.integer else float(value)
-        except (TypeError, ValueError):
-            kind = "an integer" if self.integer else "a number"
-            self.fail(f"{self.param} = {value!r} is not {kind}: it must be {self.valid}", param, ctx)
-
-
-LENGTH = "a length in metres > 0"
-TWIST = "an angle in degrees in (0, 180)"
-
-
-def _design_options(fn):
-    opts = [
-        click.option("--type", "type_", type=click.Choice(["bennett", "planar", "spherical"]),
-                     default=None, help="Loop type (default: the preset's)."),
-        click.option("--a", type=_Number("a", LENGTH), default=None, help="Length a of links 1 and 3, metres."),
-        click.option("--b", type=_Number("b", LENGTH), default=None, help="Length b of links 2 and 4, metres."),
-        click.option("--alpha", type=_Number("alpha", TWIST), default=None,
-                     help="Twist alpha of links 1 and 3, degrees."),
-        click.option("--beta", type=_Number("beta", TWIST), default=None, help="Twist beta of links 2 and 4, degrees."),
-        click.option("--branch", type=_Number("branch", "0 (crossed) or 1 (parallel)", integer=True), default=None,
-                     help="Assembly branch: 0 crossed (Bennett, antiparallelogram), 1 parallel (parallelogram)."),
-        click.option("--preset", type=click.Choice(["paper", "paper-planar", "paper-spherical"]),
-                     default="paper", show_default=True, help="Where unspecified values come from."),
-    ]
-    for opt in reversed(opts):
-        fn = opt(fn)
-    return fn
-
-
-MAX_LENGTH = 10.0  # m: a link longer than this is not a printable robot's (and overflows the solver)
-
-
-def _make_design(type_, a, b, alpha, beta, branch, preset, wheel=False, motor=None):
-    from linkforge.design import design
-
-    for name, v in (("a", a), ("b", b)):
-        if v is not None and math.isfinite(v) and v > MAX_LENGTH:
-            raise LinkforgeError(f"{name} = {v:g} m is invalid: it must be a length in (0, {MAX_LENGTH:g}] m")
-
-    return design(type=type_, a=a, b=b, alpha_deg=alpha, beta_deg=beta, branch=branch,
-                  preset=preset, wheel=wheel, motor=motor)
-
-
 @cli.command()
 @_design_options
 @click.option("--input-angle", type=_Number("input-angle", "an angle in degrees in (0, 180) or (180, 360)"),
@@ -313,10 +261,7 @@ def ik(type_, a, b, alpha, beta, branch, preset, foot, branch_ik, as_json):
 
 @cli.command()
 @_design_options
-@click.option("--wheel", is_flag=True, help="The wheel-leg variant: a driven wheel at each foot.")
-@click.option("--motor", default=None, metavar="NAME",
-              help="The limb servo, a catalogue entry (default: the preset's, XW540-T140); it sets the "
-                   "modules' masses and every format's actuator limits.")
+@variant_options
 @click.option("--out", type=click.Path(path_type=Path), default=Path("build"), show_default=True,
               help="Output directory (written atomically).")
 @click.option("--formats", default=None, help="Comma-separated formats (default: all). Use 'all' or a subset.")

@@ -82,7 +82,7 @@ def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, 
     check_device(device)
     check_output_dir(out, force=force, kinds=("benchmark",))
     for limb, p in resolve_policies(parse_limbs(limbs), parse_policy_args(policies)).items():
-        check_policy_source(p, f"policy for {limb}")
+        check_policy_source(p, f"policy for {limb}", limb=limb)  # trained on a robot of that limb
     res = run_traverse(limbs=parse_limbs(limbs), policies=parse_policy_args(policies), robots=robots,
                        directions=parse_directions(direction), seed=seed, course_seed=course_seed, out=out,
                        time_limit=time_limit,
@@ -146,7 +146,7 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
 
     check_device(device)
     check_output_dir(out, force=force, kinds=("benchmark",))
-    check_policy_source(policy if policy is not None else shipped_policy("bennett-wheel"))
+    check_policy_source(policy if policy is not None else shipped_policy("bennett-wheel"), limb="bennett-wheel")
     res = run_wheel(policy=policy, terrains=terrains, commands=cmds, robots=robots, command_speed=command_speed,
                     duration=duration, difficulty=difficulty, seed=seed, device=device, out=out, force=force,
                     command_line=_command_line(), progress=_say)

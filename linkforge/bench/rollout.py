@@ -70,10 +70,11 @@ def rollout(policy_path: Path, terrain, command, robots: int, duration: float, s
 
     from linkforge.rl.env import LinkforgeEnv
     from linkforge.rl.policy import model_matches_policy
+    from linkforge.rl.robot import policy_limb
 
     policy, cfg = load(policy_path, device)
-    if limb is not None and cfg["env"]["limb"] != limb:
-        raise BenchError(f"policy {str(policy_path)!r} was trained for limb {cfg['env']['limb']!r}, not {limb!r}")
+    if limb is not None and policy_limb(cfg, f"policy {str(policy_path)!r}") != limb:
+        raise BenchError(f"policy {str(policy_path)!r} was trained for limb {policy_limb(cfg)!r}, not {limb!r}")
     cfg = bench_config(cfg, robots, seed, duration, command, device)
     t0 = time.time()
     env = LinkforgeEnv(cfg, terrain=terrain, cache_dir=cache_dir)

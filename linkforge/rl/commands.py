@@ -16,7 +16,8 @@ import click
 
 from linkforge.cli_types import Bounded, check_device, seed_type
 from linkforge.errors import LinkforgeError
-from linkforge.rl.config import BACKENDS, LIMBS, MAX_ENVS, MAX_ITERATIONS, MODELS, TERRAINS
+from linkforge.rl.config import BACKENDS, MAX_ENVS, MAX_ITERATIONS, MODELS, TERRAINS
+from linkforge.rl.design_args import robot_options
 
 CKPT_KEYS = ("env_cfg", "obs_dim", "critic_obs_dim", "num_actions", "actor_state_dict", "iter")
 
@@ -37,6 +38,7 @@ def check_checkpoint(file: Path, what: str = "checkpoint") -> dict:
         check_config_doc(d["env_cfg"])
     except ConfigError as exc:
         raise InputFileError(f"{what} = {str(file)!r} holds an invalid training config: {exc}") from None
+    _check_recorded_design(d["env_cfg"], f"{what} = {str(file)!r}")
     try:
         actor_from_checkpoint(d)
     except Exception as exc:
@@ -57,12 +59,35 @@ def check_run_config(file: Path, what: str = "config") -> dict:
     for sec in ("env", "train"):
         if sec not in doc:
             raise InputFileError(f"{what} = {str(file)!r} is not a training config: section {sec!r} is missing")
+    _check_recorded_design(doc, f"{what} = {str(file)!r}")
     return doc
 
 
-def check_policy_source(path: Path, what: str = "policy") -> None:
+def _check_recorded_design(cfg: dict, where: str) -> None:
+    """A recorded env.design must read back as a design (the robot every consumer rebuilds)."""
+    from linkforge.rl.robot import design_of_env
+
+    if isinstance(cfg.get("env"), dict) and cfg["env"].get("design") is not None:
+        design_of_env(cfg["env"], where)
+
+
+def check_policy_source(path: Path, what: str = "policy", limb: str | None = None) -> None:
     """What `play`, `export-policy` and `bench --policy` accept (a run, a checkpoint, a policy
-    folder or a TorchScript file), read once before any work: a bad file is one line naming it."""
+    folder or a TorchScript file), read once before any work: a bad file is one line naming it.
+
+    limb: the robot asked for (bennett, planar, spherical, bennett-wheel); a policy trained on another is refused."""
+    _check_policy_files(path, what)
+    if limb is not None:
+        from linkforge.rl.robot import RobotMismatchError, design_of_env, limb_of, policy_env_config
+
+        cfg = policy_env_config(Path(path))
+        design = design_of_env(cfg["env"], f"{what} = {str(path)!r}")
+        if limb_of(design) != limb:
+            raise RobotMismatchError(f"{what} = {str(path)!r} was trained on {design.name} (a {limb_of(design)} "
+                                     f"robot), not a {limb} one: give a policy trained on a {limb} design")
+
+
+def _check_policy_files(path: Path, what: str) -> None:
     from linkforge.inputs import InputFileError, load_torchscript
     from linkforge.rl.checkpoints import latest_checkpoint
 
@@ -94,7 +119,7 @@ def _num(v, fmt="{:.3g}"):
 
 
 @click.command()
-@click.option("--limb", type=click.Choice(LIMBS), default="bennett", show_default=True, help="Limb type.")
+@robot_options
 @click.option("--model", "model", type=click.Choice(MODELS), default="closed", show_default=True,
               help="closed: the true loop; open-chain: the loop cut into a serial chain (the paper's Isaac Gym model).")
 @click.option("--terrain", type=click.Choice(TERRAINS), default="flat", show_default=True)
@@ -118,13 +143,22 @@ def _num(v, fmt="{:.3g}"):
               help="Start from a trained policy: a run, a checkpoint, or a policy folder with weights.pt "
                    "(e.g. examples/policies/bennett). Height-sample inputs it lacks start at zero weight.")
 @click.option("--quiet", is_flag=True, help="One log line per checkpoint instead of the live panel.")
-def train(limb, model, terrain, envs, iterations, backend, device, seed, out, resume, save_interval, config_path,
-          threads, init_from, quiet):
-    """Train a locomotion policy with PPO (rsl_rl) on the closed-loop robot.
+@click.pass_context
+def train(ctx, design_path, limb, type_, a, b, alpha, beta, branch, preset, wheel, motor, model, terrain, envs,
+          iterations, backend, device, seed, out, resume, save_interval, config_path, threads, init_from, quiet):
+    """Train a locomotion policy with PPO (rsl_rl) on a robot linkforge builds.
+
+    The robot is named one way: --design PATH (a `linkforge build` directory, its design.json, or a run), the
+    design flags of `linkforge build` (--type --a --b --alpha --beta --branch --preset --wheel --motor), or
+    --limb (a preset); none of them: the bennett preset, or with --resume the run's own robot. The run records
+    its design (config.json env.design, design.json) and the robot.xml trained on (robot.sha256); play,
+    export-policy and the benchmarks rebuild that robot.
 
     \b
     Example:
       linkforge train --limb bennett --terrain flat --envs 512 --iterations 300 --out runs/bennett_flat
+      linkforge build --type bennett --alpha 45 --a 0.12 --b 0.15 --out b45 && linkforge train --design b45 --out runs/b45
+      linkforge train --type planar --a 0.12 --b 0.16 --out runs/planar_12_16
       linkforge train --out runs/bennett_flat --resume
       linkforge train --limb bennett --terrain course-types --init-from examples/policies/bennett --out runs/b_ct
     """
@@ -132,17 +166,19 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
     from rich.live import Live
     from rich.table import Table
 
+    from linkforge.rl.design_args import train_design
     from linkforge.rl.runner import train as run_train
 
-    _check_train_inputs(limb, model, terrain, envs, iterations, backend, device, seed, out, resume, config_path,
-                        threads, init_from)
+    design = train_design(ctx, ctx.params)
+    robot = _check_train_inputs(design, model, terrain, envs, iterations, backend, device, seed, out, resume,
+                                config_path, threads, init_from)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     console = Console(stderr=True)
     t0 = time.time()
     live = {"obj": None}
 
     def table(st):
-        t = Table(title=f"linkforge train {limb} ({model}, {terrain}) -> {out}", expand=False)
+        t = Table(title=f"linkforge train {robot} ({model}, {terrain}) -> {out}", expand=False)
         for col in ("iter", "env steps/s", "mean reward", "ep length", "terrain lvl", "energy/ep (J)",
                     "unstable", "falls", "elapsed"):
             t.add_column(col, justify="right")
@@ -178,7 +214,7 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
     absolute = [None if p is None else Path(p).absolute() for p in (out, config_path, init_from)]
     try:
         with mujoco_log_to(absolute[0]):  # MuJoCo's warnings log goes into the run, not the cwd
-            stats = run_train(limb=limb, model=model, terrain=terrain, envs=envs, iterations=iterations,
+            stats = run_train(limb=None, design=design, model=model, terrain=terrain, envs=envs, iterations=iterations,
                               backend=backend, device=device, seed=seed, out=absolute[0], resume=resume,
                               overrides=overrides, callback=cb, on_start=on_start, config_path=absolute[1],
                               init_from=absolute[2])
@@ -189,12 +225,13 @@ def train(limb, model, terrain, envs, iterations, backend, device, seed, out, re
                f"(mean reward {_num(stats.get('mean_reward'))}, {stats.get('unstable_total', 0)} unstable resets)")
 
 
-def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device, seed, out, resume, config_path,
-                        threads, init_from):
-    """Everything `train` reads or writes, checked before the robot is built."""
+def _check_train_inputs(design, model, terrain, envs, iterations, backend, device, seed, out, resume, config_path,
+                        threads, init_from) -> str:
+    """Everything `train` reads or writes, checked before the robot is built; returns the robot's name."""
     from linkforge.export.writer import check_output_dir, output_kinds
     from linkforge.rl.checkpoints import latest_checkpoint
     from linkforge.rl.config import load_config
+    from linkforge.rl.robot import canonical, design_of_env, first_difference, limb_of
 
     check_device(device)
     if resume and (out / "config.json").is_file():
@@ -207,13 +244,18 @@ def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device,
             raise LinkforgeError("init-from starts a new run: a resumed run continues from its own checkpoint")
         if not (out / "config.json").exists():
             raise LinkforgeError(f"run = {str(out)!r} does not exist or has no config.json: nothing to resume")
-        check_run_config(out / "config.json", "run config")
+        doc = check_run_config(out / "config.json", "run config")
         ck = latest_checkpoint(out)
         if ck is None:
             raise LinkforgeError(f"run = {str(out)!r} holds no checkpoints/model_*.pt: nothing to resume "
                                  "(start it again without --resume)")
         check_checkpoint(ck)
-        return
+        trained = design_of_env(doc["env"], "run config")
+        diff = design is not None and first_difference(canonical(design).to_dict(), trained.to_dict())
+        if diff:
+            raise LinkforgeError(f"run = {str(out)!r} was trained on another robot ({diff}): a resumed run keeps its "
+                                 "robot (leave the robot options out, or train a new run)")
+        return trained.name
     if out_abs.exists() and latest_checkpoint(out) is not None:
         raise LinkforgeError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
     if init_from is not None:
@@ -228,7 +270,12 @@ def _check_train_inputs(limb, model, terrain, envs, iterations, backend, device,
         over["train"] = {"max_iterations": int(iterations)}
     if threads:
         over["env"]["nthread"] = threads
-    load_config(limb, over, path=config_path)  # the TOML's keys, types and ranges
+    if design is None:
+        from linkforge.design.presets import for_limb
+
+        design = for_limb("bennett")
+    load_config(limb_of(design), over, path=config_path)  # the TOML's keys, types and ranges
+    return design.name
 
 
 VIDEO_SUFFIXES = (".mp4",)
@@ -287,8 +334,9 @@ def play(run, video, terrain, seconds, command, envs, width, height, force):
     check_policy_source(run)
     from linkforge.inputs import mujoco_log_to
 
-    with mujoco_log_to(None):
-        res = run_play(Path(run).absolute(), video=None if video is None else Path(video).absolute(),
+    run_abs, video_abs = Path(run).absolute(), None if video is None else Path(video).absolute()
+    with mujoco_log_to(None):  # (it changes the working directory: paths are made absolute before it)
+        res = run_play(run_abs, video=video_abs,
                        terrain=terrain, seconds=seconds, command=tuple(command), envs=envs, width=width,
                        height=height)
     click.echo(f"{res['robots']} robot(s), {res['seconds']:.1f} s at command {tuple(command)}: forward speed "

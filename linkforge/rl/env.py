@@ -22,6 +22,7 @@ from tensordict import TensorDict
 
 from linkforge.rl import rewards as R
 from linkforge.rl.config import ConfigError, load_config
+from linkforge.rl.robot import design_of_env
 from linkforge.rl.scene import LEGS, load_scene, robot_xml_path, variants
 from linkforge.rl.velocity import VelocityCommands
 from linkforge.terrain import Terrain, training_terrain
@@ -90,7 +91,8 @@ class LinkforgeEnv(_VecEnvBase):
         if terrain is not None:
             cfg["terrain"]["kind"] = "custom"
 
-        xml = robot_xml if robot_xml is not None else robot_xml_path(e["limb"], e["model"], cache_dir)
+        # the robot is the run's design (env.design; a config from before it names a preset's env.limb)
+        xml = robot_xml if robot_xml is not None else robot_xml_path(design_of_env(e), e["model"], cache_dir)
         self.robot_xml = str(xml)
         self.physics_dt = float(s["dt"]) / int(s["substeps"])
         self.nsub = int(s["decimation"]) * int(s["substeps"])

@@ -187,19 +187,22 @@ def _tb_name(k: str) -> str:
     return f"Train/{k}"
 
 
-def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", envs: int | None = None,
+def train(limb: str | None = "bennett", model: str = "closed", terrain: str = "flat", envs: int | None = None,
           iterations: int | None = None, backend: str = "mujoco", device: str = "cpu", seed: int = 0,
           out: Path | str = "runs/default", resume: bool = False, overrides: dict | None = None,
           callback=None, on_start=None, config_path: Path | None = None, cache_dir: Path | None = None,
-          init_from: Path | str | None = None) -> dict:
-    """Train one policy into `out` (config.json, checkpoints/, tb/, status.json).
+          init_from: Path | str | None = None, design=None) -> dict:
+    """Train one policy into `out` (config.json, design.json, robot.xml, checkpoints/, tb/, status.json).
 
+    design: the robot (a RobotDesign); None: the preset of `limb`. Its limb config (linkforge.rl.robot.limb_of)
+    is the TOML the run starts from. A resumed run keeps its recorded robot: a design given with it must equal it.
     init_from: start from another run's actor and critic (linkforge.rl.warmstart); a new run only.
 
     iterations is the run's total: a resumed run stops where the uninterrupted one would have.
     """
     from linkforge.rl.config import ConfigError, load_config, merge
     from linkforge.rl.env import LinkforgeEnv
+    from linkforge.rl.robot import canonical, design_of_env, first_difference, limb_of
 
     out = Path(out)
     cfg_file = out / "config.json"
@@ -218,6 +221,11 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         cfg = json.loads(cfg_file.read_text())
         if envs is not None and int(envs) != cfg["env"]["num_envs"]:
             raise ConfigError(f"envs = {envs} differs from the run's {cfg['env']['num_envs']}: a resumed run keeps its envs")
+        if design is not None:
+            diff = first_difference(canonical(design).to_dict(), design_of_env(cfg["env"], "run config").to_dict())
+            if diff:
+                raise RunError(f"run = {str(out)!r} was trained on another robot ({diff}): a resumed run keeps its "
+                               "robot (leave the robot options out, or train a new run)")
     else:
         if envs is not None and (int(envs) != envs or envs < 1):
             raise ConfigError(f"envs = {envs!r} is invalid: must be an integer >= 1")
@@ -231,13 +239,19 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
             over["terrain"]["measure_heights"] = True
         if iterations is not None:
             over["train"] = {"max_iterations": int(iterations)}
-        cfg = load_config(limb, merge(over, overrides or {}), path=config_path)
+        if design is None:
+            from linkforge.design.presets import for_limb
+
+            design = for_limb(limb or "bennett")
+        design = canonical(design)
+        cfg = load_config(limb_of(design), merge(over, overrides or {}), path=config_path)
+        cfg["env"]["design"] = design.to_dict()  # what every consumer of the run rebuilds
         if latest_checkpoint(out) is not None:
             raise RunError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
         if init_from is not None:
             from linkforge.rl.warmstart import load_weights
 
-            load_weights(init_from)  # refuse a bad source before the run directory exists
+            source = load_weights(init_from)  # refuse a bad source before the run directory exists
             cfg["env"]["init_from"] = str(init_from)  # recorded with the run (and its shipped policy)
     if iterations is not None:
         cfg["train"]["max_iterations"] = int(iterations)
@@ -249,11 +263,16 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
         # one thread per run on a shared machine: no thread pools spinning against each other
         torch.set_num_threads(int(cfg["env"]["nthread"]))
     env = LinkforgeEnv(cfg, cache_dir=cache_dir)
+    if init_from is not None and int(source.get("num_actions", env.num_actions)) != env.num_actions:
+        env.close()
+        raise RunError(f"init-from = {str(init_from)!r} was trained on a robot with {source['num_actions']} actions; "
+                       f"this robot ({design_of_env(cfg['env']).name}) has {env.num_actions}: a policy continues "
+                       "only on a robot with as many motors")
     out.mkdir(parents=True, exist_ok=True)  # the run directory appears only once the robot is built
     # a kill while writing leaves model_N.pt.tmp<pid> (or config.json.tmp<pid>); the complete files stay
     for stale in [*out.glob("*.tmp[0-9]*"), *(out / "checkpoints").glob("model_*.pt.tmp[0-9]*")]:
         stale.unlink(missing_ok=True)
-    sha = _record_robot(env, out)
+    sha = _record_robot(env, out, design_of_env(cfg["env"]))
     if not resume:
         cfg["env"]["robot_sha256"] = sha
         atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
@@ -281,12 +300,17 @@ def train(limb: str = "bennett", model: str = "closed", terrain: str = "flat", e
     return stats
 
 
-def _record_robot(env, out: Path) -> None:
-    """Keep the robot.xml the run trains on (and its sha256) next to the checkpoints: the exporter
-    may change later, and `play` warns when the current build differs from the trained one."""
+def _record_robot(env, out: Path, design) -> str:
+    """Keep the design (design.json, as `linkforge build` writes it) and the robot.xml the run trains on (and its
+    sha256) next to the checkpoints: the exporter may change later, and `play` warns when the current build differs
+    from the trained one."""
     import hashlib
     import shutil
 
+    from linkforge.rl.robot import DESIGN_FILE, design_doc
+
+    if not (Path(out) / DESIGN_FILE).exists():
+        atomic_write_text(Path(out) / DESIGN_FILE, json.dumps(design_doc(design), indent=2) + "\n")
     src = Path(env.robot_xml)
     sha = hashlib.sha256(src.read_bytes()).hexdigest()
     rec = Path(out) / "robot.xml"

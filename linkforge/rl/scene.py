@@ -51,17 +51,19 @@ def _builder_digest() -> str:
     return h.hexdigest()[:12]
 
 
-def robot_xml_path(limb: str, model: str = "closed", cache_dir: Path | None = None) -> Path:
-    """Build (once, cached by design) the MJCF of a preset limb and return its robot.xml."""
+def robot_xml_path(robot, model: str = "closed", cache_dir: Path | None = None) -> Path:
+    """Build (once, cached by the design) the MJCF of a robot and return its robot.xml.
+
+    robot: a RobotDesign, or a preset's limb name (bennett, planar, spherical, bennett-wheel)."""
     from linkforge import __version__
     from linkforge.build import build
     from linkforge.design.presets import for_limb
 
-    design = for_limb(limb)
+    design = for_limb(robot) if isinstance(robot, str) else robot
     key = hashlib.sha1(json.dumps([design.to_dict(), model, __version__, _builder_digest()], sort_keys=True,
                                   default=str).encode()).hexdigest()[:10]
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
-    out = root / f"{design.name}-{model}-{key}"
+    out = root / f"{_safe_name(design.name)}-{model}-{key}"
     rel = Path("mjcf/robot.xml") if model == "closed" else Path("open_chain/mjcf/robot.xml")
     if not (out / rel).exists():
         log.info("building %s (%s) into %s", design.name, model, out)
@@ -70,6 +72,12 @@ def robot_xml_path(limb: str, model: str = "closed", cache_dir: Path | None = No
     if not (out / rel).exists():
         raise SceneError(f"model = {model!r}: the build wrote no {rel} under {out}")
     return out / rel
+
+
+def _safe_name(name: str) -> str:
+    """A design's name as a cache folder's (a design.json may name it anything): letters, digits, . _ - only."""
+    keep = "".join(c if c.isascii() and (c.isalnum() or c in "._-") else "_" for c in name).strip("._")
+    return keep[:40] or "robot"
 
 
 @dataclass
