@@ -48,11 +48,15 @@ def surface(name: str) -> Terrain | None:
 
 
 def walk(policy, cfg: dict, terrain: Terrain | None, robots: int, seconds: float, robot_xml=None,
-         threads: int = 0, command=(SPEED, 0.0)) -> dict:
-    """Mean speed along the command and falls of `robots` robots walking for `seconds` on `terrain` (None: plane)."""
+         threads: int = 0, command=(SPEED, 0.0), native_ccd: bool = False) -> dict:
+    """Mean speed along the command and falls of `robots` robots walking for `seconds` on `terrain` (None: plane).
+    native_ccd: collide with MuJoCo's native CCD, as the scenes did before (linkforge.rl.scene.HFIELD_DISABLE)."""
     c = eval_config(cfg, robots, (command[0], command[1], 0.0), "flat" if terrain is None else None, 1e6)
     c["env"]["nthread"] = threads
     env = LinkforgeEnv(c, terrain=terrain, robot_xml=robot_xml)
+    if native_ccd:
+        for m in env.models:  # the backend steps these very models
+            m.opt.disableflags &= ~HFIELD_DISABLE
     try:
         env.reset()
         r = evaluate(policy, env, seconds=seconds, warmup_s=2.0)
@@ -63,9 +67,10 @@ def walk(policy, cfg: dict, terrain: Terrain | None, robots: int, seconds: float
 
 
 def parity(policy, cfg: dict, robots: int = 64, seconds: float = 10.0, robot_xml=None, threads: int = 0,
-           command=(SPEED, 0.0)) -> dict:
+           command=(SPEED, 0.0), native_ccd: bool = False) -> dict:
     """{surface: walk result} for the three surfaces."""
-    return {s: walk(policy, cfg, surface(s), robots, seconds, robot_xml, threads, command) for s in SURFACES}
+    return {s: walk(policy, cfg, surface(s), robots, seconds, robot_xml, threads, command, native_ccd)
+            for s in SURFACES}
 
 
 def contacts_at_rest(robot_xml: str) -> dict[str, int]:
@@ -136,6 +141,8 @@ def main(argv=None) -> None:
                     help="command along the robot's x (forward) or y (sideways, to its left)")
     ap.add_argument("--toe", type=float, action="append", default=[],
                     help="also walk a copy of the robot with this foot-ball radius, m (repeatable)")
+    ap.add_argument("--native-ccd", action="store_true",
+                    help="also walk the robot as built with MuJoCo's native CCD on the heightfield (the old scenes)")
     ap.add_argument("--links-off-ground", action="store_true",
                     help="also walk copies whose links' collision geoms do not touch the ground")
     a = ap.parse_args(argv)
@@ -150,15 +157,15 @@ def main(argv=None) -> None:
     print("|---" * (2 + len(SURFACES) + 1) + "|")
     t0 = time.time()
     with tempfile.TemporaryDirectory(prefix="hfield-parity-") as tmp:
-        runs = [("as built", built)]
+        runs = [("as built", built, False)] + ([("as built, native CCD", built, True)] if a.native_ccd else [])
         for toe in a.toe:
-            runs.append((f"toe r {toe * 1000:g} mm", variant_xml(built, Path(tmp), toe, False)))
+            runs.append((f"toe r {toe * 1000:g} mm", variant_xml(built, Path(tmp), toe, False), False))
         if a.links_off_ground:
-            runs.append(("links off the ground", variant_xml(built, Path(tmp), None, True)))
+            runs.append(("links off the ground", variant_xml(built, Path(tmp), None, True), False))
             for toe in a.toe:
-                runs.append((f"toe r {toe * 1000:g} mm, links off", variant_xml(built, Path(tmp), toe, True)))
-        for label, xml in runs:
-            res = parity(policy, cfg, a.robots, a.seconds, xml, a.threads, command)
+                runs.append((f"toe r {toe * 1000:g} mm, links off", variant_xml(built, Path(tmp), toe, True), False))
+        for label, xml, native in runs:
+            res = parity(policy, cfg, a.robots, a.seconds, xml, a.threads, command, native)
             print(_row(label, res), flush=True)
     print(f"\n({time.time() - t0:.0f} s)\n\ncontacts of one foot ball resting 1 mm deep (as built):")
     for k, v in contacts_at_rest(built).items():
