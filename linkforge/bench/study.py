@@ -324,6 +324,30 @@ def _stamp_walls(root: Path) -> dict[str, float]:
     return out
 
 
+def _training_table(root: Path, cfg: dict) -> list[str]:
+    """Each limb's training run as its status.json left it: budget, wall time, the curriculum level the
+    robots reached (mean over robots; level L of the config's `levels` has difficulty L / levels)."""
+    lines = ["## Training", "", "| limb | iterations | robots | robot-steps | wall time (s) | mean terrain level "
+             "(of levels 0..L-1) | mean episode (steps) |", "|---|---|---|---|---|---|---|"]
+    limbs = list(cfg["limbs"]) + (["bennett-wheel"] if cfg["wheel"]["enabled"] else [])
+    for limb in limbs:
+        run = root / "train" / limb
+        try:
+            st = json.loads((run / "status.json").read_text())
+            rc = json.loads((run / "config.json").read_text())
+        except (OSError, ValueError):
+            continue
+        levels = rc.get("terrain", {}).get("levels")
+        lvl = st.get("terrain_level")
+        lines.append(f"| {limb} | {st.get('iteration')} | {rc['env']['num_envs']} | {st.get('steps', 0) / 1e6:.2f} M | "
+                     f"{st.get('wall_s', float('nan')):.0f} | "
+                     + (f"{lvl:.2f} (L = {levels})" if isinstance(lvl, (int, float)) else "n/a") + " | "
+                     f"{st.get('mean_episode_length', float('nan')):.0f} |")
+    lines += ["", "Wall time as the run's status records it (a resumed run adds its earlier part); the training "
+              "log of each run is its tensorboard folder `train/<limb>/tb`.", ""]
+    return lines
+
+
 def render_study(root: Path, cfg: dict) -> str:
     """The study's report: how it was run, then the traverse (and wheel) reports, links fixed up."""
     import re
@@ -344,6 +368,7 @@ def render_study(root: Path, cfg: dict) -> str:
     for k, v in walls.items():
         lines.append(f"| {k} | {v:.0f} |")
     lines.append("")
+    lines += _training_table(root, cfg)
     for part in ("traverse", "wheel"):
         f = root / part / "report.md"
         if part == "wheel" and not cfg["wheel"]["enabled"]:

@@ -43,6 +43,9 @@ def test_study_runs_skips_and_resumes(tmp_path):
     assert run_cfg["env"]["init_from"].endswith("examples/policies/bennett")
     report = (out / "report.md").read_text()
     assert "## Traverse benchmark" in report and "(traverse/trajectories.png)" in report
+    status = json.loads((out / "train/bennett/status.json").read_text())
+    row = next(line for line in report.splitlines() if line.startswith("| bennett | 1 | 4 |"))  # the training table
+    assert f"{status['wall_s']:.0f}" in row
 
     assert set(_status(run_study(cfg(), out)).values()) == {"skipped"}
 
@@ -94,7 +97,8 @@ def test_config_refusals(tmp_path):
     assert load_study_config(preset="gpu", device="cpu")["train"]["backend"] == "mujoco"
     assert load_study_config(device="cuda")["train"]["backend"] == "warp"
     for key, toml in (("train terrain", "[train]\nterrain = \"traverse\"\n"), ("train terrain", "[train]\nterrain = \"course\"\n"),
-                      ("wheel terrain", "[wheel]\nterrain = \"wheel-tile\"\n"), ("course_seed", "[traverse]\ncourse_seed = -2\n")):
+                      ("wheel terrain", "[wheel]\nterrain = \"wheel-tile\"\n"), ("course_seed", "[traverse]\ncourse_seed = -2\n"),
+                      ("heading_gain", "[traverse]\nheading_gain = 0\n"), ("heading_gain", "[traverse]\nheading_gain = true\n")):
         bad.write_text(toml)
         with pytest.raises(BenchError, match=key):
             load_study_config(path=bad)
