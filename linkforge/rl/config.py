@@ -1,7 +1,14 @@
 """Training configuration: legged_gym's defaults, overridden per limb by `configs/<limb>.toml`.
 
 A config is a plain nested dict (it is saved as JSON next to every run and travels with shipped
-policies). `load_config(limb, overrides)` merges defaults <- limb TOML <- overrides.
+policies). `load_config(limb, overrides)` merges defaults <- limb TOML <- overrides. A TOML may
+start with `extends = "NAME"` (configs/NAME.toml, or a path relative to it ending in .toml): it is
+merged over that one, so the limb configs list only what differs from the legged base,
+configs/legged.toml.
+
+The MDP's terms (linkforge/rl/mdp/) read their weights, scales, noise and parameters from these
+sections: rewards.scales.<term> is a reward's weight (0: off), observations.terms lists the
+observation terms in order, obs_scales and noise hold the keys the observation terms name.
 """
 
 from __future__ import annotations
@@ -143,6 +150,12 @@ DEFAULTS: dict = {
         "gravity": 0.05,
         "height": 0.1,
     },
+    "observations": {
+        # the policy's and critic's inputs, concatenated in this order (linkforge/rl/mdp/observations.py
+        # declares each one's scale and noise); height_scan only when terrain.measure_heights is on
+        "terms": ["base_lin_vel", "base_ang_vel", "projected_gravity", "velocity_commands", "joint_pos",
+                  "joint_vel", "actions", "height_scan"],
+    },
     "obs_scales": {"lin_vel": 2.0, "ang_vel": 0.25, "dof_pos": 1.0, "dof_vel": 0.05, "height": 5.0,
                    "clip": 100.0},
     "train": {
@@ -164,6 +177,19 @@ DEFAULTS: dict = {
 }
 
 
+# What a config written before observations were listed (shipped policies, older runs) observed:
+# these terms in this order. Never change it: those policies read exactly this vector.
+OBSERVATIONS_BEFORE_TERMS = ("base_lin_vel", "base_ang_vel", "projected_gravity", "velocity_commands", "joint_pos",
+                             "joint_vel", "actions", "height_scan")
+
+
+def with_observations(cfg: dict) -> dict:
+    """`cfg`, with the observation terms it was trained with when it predates observations.terms
+    (added in place, so the config saved or exported from it records them)."""
+    cfg.setdefault("observations", {"terms": list(OBSERVATIONS_BEFORE_TERMS)})
+    return cfg
+
+
 def merge(base: dict, over: dict) -> dict:
     """Recursive dict merge; `over` wins. Unknown top-level sections are refused by validate()."""
     out = copy.deepcopy(base)
@@ -179,6 +205,45 @@ def limb_file(limb: str) -> Path:
     return CONFIG_DIR / f"{limb}.toml"
 
 
+BASE_KEY = "extends"
+
+
+def _base_file(name, f: Path) -> Path:
+    if not isinstance(name, str) or not name:
+        raise ConfigError(f"config {str(f)!r}: {BASE_KEY} = {name!r} is invalid: give a config name "
+                          f"(one of configs/: {', '.join(sorted(p.stem for p in CONFIG_DIR.glob('*.toml')))}) "
+                          "or a .toml path")
+    if name.endswith(".toml"):
+        return (f.parent / name).resolve()
+    base = CONFIG_DIR / f"{name}.toml"
+    if not base.is_file():
+        raise ConfigError(f"config {str(f)!r}: {BASE_KEY} = {name!r} is unknown: choose one of "
+                          f"{', '.join(sorted(p.stem for p in CONFIG_DIR.glob('*.toml')))}")
+    return base
+
+
+def read_config_file(f: Path, _seen: tuple[Path, ...] = ()) -> dict:
+    """A TOML config merged over the configs it extends (checked: known keys and term names only)."""
+    from linkforge.inputs import InputFileError, read_toml
+
+    f = Path(f)
+    if f.resolve() in _seen:
+        raise ConfigError(f"config {str(f)!r}: {BASE_KEY} loops back to itself "
+                          f"({' -> '.join(p.name for p in (*_seen, f.resolve()))})")
+    try:
+        doc = read_toml(f, "config")
+    except InputFileError as exc:
+        raise ConfigError(str(exc)) from None
+    base = {}
+    if BASE_KEY in doc:
+        base = read_config_file(_base_file(doc.pop(BASE_KEY), f), (*_seen, f.resolve()))
+    try:
+        check_config_doc(doc)
+    except ConfigError as exc:
+        raise ConfigError(f"config {str(f)!r}: {exc}") from None
+    return merge(base, doc)
+
+
 # keys a run adds to its config.json (never set by a user's TOML)
 RUN_KEYS = {"env": {"init_from": "", "robot_sha256": ""}}
 MAX_ENVS = 65536  # robots stepped together: 2**16 (the paper's GPU runs use 4096)
@@ -191,11 +256,36 @@ def schema() -> dict:
     return merge(DEFAULTS, RUN_KEYS)
 
 
+def _unknown_term(kind: str, where: str, name, valid) -> ConfigError:
+    import difflib
+
+    close = difflib.get_close_matches(str(name), list(valid), n=1, cutoff=0.5)
+    hint = f"did you mean {close[0]!r}?" if close else f"valid terms are {', '.join(valid)}"
+    return ConfigError(f"{where}: {kind} term {name!r} is unknown: {hint}")
+
+
+def check_terms(doc: dict) -> None:
+    """Reward and observation term names must be known: the names config.DEFAULTS declares, which
+    tests/rl/test_terms.py holds equal to linkforge/rl/mdp's registries (this module stays free of
+    torch, so the CLI checks a config before it imports the env)."""
+    scales = (doc.get("rewards") or {}).get("scales") or {}
+    for name in scales if isinstance(scales, dict) else ():
+        if name not in DEFAULTS["rewards"]["scales"]:
+            raise _unknown_term("reward", f"rewards.scales.{name}", name, DEFAULTS["rewards"]["scales"])
+    terms = (doc.get("observations") or {}).get("terms")
+    for name in terms if isinstance(terms, list) else ():
+        if name not in DEFAULTS["observations"]["terms"]:
+            raise _unknown_term("observation", "observations.terms", name, DEFAULTS["observations"]["terms"])
+    if isinstance(terms, list) and len(set(map(str, terms))) != len(terms):
+        raise ConfigError(f"observations.terms = {terms!r} is invalid: a term is listed twice")
+
+
 def check_config_doc(doc: dict, where: str = "config") -> None:
-    """A TOML (or config.json) document: known keys only, each of the expected type, and no terrain
-    kind that the command line would then silently replace."""
+    """A TOML (or config.json) document: known keys only, each of the expected type, known term
+    names, and no terrain kind that the command line would then silently replace."""
     from linkforge.inputs import SchemaError, check_schema
 
+    check_terms(doc) if isinstance(doc, dict) else None
     try:
         check_schema(doc, schema(), error=ConfigError)
     except SchemaError as exc:  # pragma: no cover - error=ConfigError
@@ -207,22 +297,12 @@ def check_config_doc(doc: dict, where: str = "config") -> None:
 
 def load_config(limb: str = "bennett", overrides: dict | None = None, path: Path | None = None) -> dict:
     """Defaults <- configs/<limb>.toml (or `path`) <- overrides, validated."""
-    from linkforge.inputs import InputFileError, read_toml
-
     if limb not in LIMBS:
         raise ConfigError(f"limb = {limb!r} is unknown: choose one of {', '.join(LIMBS)}")
     cfg = copy.deepcopy(DEFAULTS)
     f = Path(path) if path is not None else limb_file(limb)
     if f.exists() or path is not None:
-        try:
-            doc = read_toml(f, "config")
-        except InputFileError as exc:
-            raise ConfigError(str(exc)) from None
-        try:
-            check_config_doc(doc)
-        except ConfigError as exc:
-            raise ConfigError(f"config {str(f)!r}: {exc}") from None
-        cfg = merge(cfg, doc)
+        cfg = merge(cfg, read_config_file(f))
     cfg["env"]["limb"] = limb
     cfg = merge(cfg, overrides or {})
     validate(cfg)
@@ -285,9 +365,7 @@ def validate(cfg: dict) -> None:
     _positive("sim.dt", s["dt"])
     _int_in("sim.decimation", s["decimation"], 1, 1000)
     _int_in("sim.substeps", s["substeps"], 1, 1000)
-    for k in cfg["rewards"]["scales"]:
-        if k not in DEFAULTS["rewards"]["scales"]:
-            raise ConfigError(f"reward = {k!r} is unknown: valid terms are {', '.join(DEFAULTS['rewards']['scales'])}")
+    check_terms(cfg)
     t = cfg["train"]
     _int_in("train.num_steps_per_env", t["num_steps_per_env"], 1, 100000)
     _int_in("train.save_interval", t["save_interval"], 1, MAX_ITERATIONS)

@@ -5,8 +5,8 @@ import math
 import pytest
 import torch
 
-from linkforge.rl import rewards as R
 from linkforge.rl.config import DEFAULTS, load_config
+from linkforge.rl.mdp import rewards as R
 
 P = {**DEFAULTS["rewards"]}
 
@@ -32,7 +32,7 @@ def test_every_appendix_term_exists():
                 "stand_still", "termination"]
     soft = ["dof_pos_limits", "dof_vel_limits", "torque_limits", "feet_contact_forces"]
     for name in appendix + soft:
-        assert name in R.TERMS and name in DEFAULTS["rewards"]["scales"]
+        assert name in R.REWARDS and name in DEFAULTS["rewards"]["scales"]
     for key in ("only_positive_rewards", "tracking_sigma", "soft_dof_pos_limit", "soft_dof_vel_limit",
                 "soft_torque_limit", "base_height_target", "max_contact_force"):
         assert key in DEFAULTS["rewards"]
@@ -103,10 +103,10 @@ def test_feet_and_contacts():
 def test_compute_scales_by_dt_clips_and_adds_termination_after():
     p = {**P, "scales": {"tracking_lin_vel": 1.0, "lin_vel_z": -10.0, "termination": -5.0}}
     s = state(base_lin_vel=torch.tensor([[0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]), terminated=torch.tensor([True, False]))
-    total, parts = R.compute(s, p)
+    total, parts = R.RewardManager({"rewards": p}).compute(s)
     dt = 0.02
     # robot 0: 1 - 10 < 0, clipped to 0, then the termination penalty; robot 1: tracking only
     assert total.tolist() == pytest.approx([0.0 - 5.0 * dt, 1.0 * dt])
     assert set(parts) == {"tracking_lin_vel", "lin_vel_z", "termination"}
-    total2, _ = R.compute(s, {**p, "only_positive_rewards": False})
+    total2, _ = R.RewardManager({"rewards": {**p, "only_positive_rewards": False}}).compute(s)
     assert total2[0] == pytest.approx((1.0 - 10.0 - 5.0) * dt)

@@ -33,7 +33,7 @@ def test_env_on_a_held_out_curriculum(kind, types, robot_cache):
         env.spawn_xy[0] = env.base_pos[0, :2] - torch.tensor([5.0, 0.0])
         env.spawn_xy[1] = env.base_pos[1, :2]
         env.levels[1] = 2
-        env._update_curriculum(torch.tensor([0, 1]))
+        env.curriculum_manager.on_reset(env, torch.tensor([0, 1]))
         assert env.levels[:2].tolist() == [1, 1]
     finally:
         env.close()

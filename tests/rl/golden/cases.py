@@ -55,28 +55,9 @@ FIELDS = ("policy", "critic", "reward", "terms", "dones", "time_outs", "terminat
           "levels")
 
 
-_LAST_PARTS: dict[str, torch.Tensor] = {}
-
-
-def _capture_reward_parts():
-    """main's env keeps each step's reward terms local to rewards.compute: wrap it to see them."""
-    from linkforge.rl import rewards as R
-
-    inner = R.compute
-
-    def compute(s, p):
-        total, parts = inner(s, p)
-        _LAST_PARTS.clear()
-        _LAST_PARTS.update(parts)
-        return total, parts
-
-    R.compute = compute
-    return lambda: setattr(R, "compute", inner)
-
-
 def _reward_terms(env) -> dict[str, torch.Tensor]:
     """The last step's scaled reward terms (name -> (N,)), as the env computed them."""
-    return dict(_LAST_PARTS)
+    return dict(env.reward_terms)
 
 
 def make_env(case: str, robot_cache):
@@ -92,7 +73,6 @@ def record(case: str, robot_cache) -> dict[str, np.ndarray]:
     """The case's run: arrays keyed by FIELDS, step-major; `term_names` lists the terms' order."""
     c = CASES[case]
     env = make_env(case, robot_cache)
-    restore = _capture_reward_parts()
     try:
         g = torch.Generator().manual_seed(11)
         actions = torch.randn(c["steps"], env.num_envs, env.num_actions, generator=g) * c["action_std"]
@@ -120,5 +100,4 @@ def record(case: str, robot_cache) -> dict[str, np.ndarray]:
         out["term_names"] = np.array(names)
         return out
     finally:
-        restore()
         env.close()
