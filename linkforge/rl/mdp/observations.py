@@ -119,6 +119,7 @@ class ObservationManager:
         self.noise_on = bool(cfg["noise"]["enabled"])
         self.noise_level = float(cfg["noise"]["level"])
         self._noise = None  # (D,) noise amplitude per column, built on the first call (term widths)
+        self.slices: dict[str, slice] = {}  # each term's columns, known after the first call
 
     def _noise_vector(self, widths: list[int], device) -> torch.Tensor:
         vec = []
@@ -138,6 +139,11 @@ class ObservationManager:
             x = t.func(env, t.params)
             parts.append(x if t.scale is None else x * t.scale)
         clean = torch.cat(parts, dim=1)
+        if not self.slices:
+            start = 0
+            for t, x in zip(self.terms, parts, strict=True):
+                self.slices[t.name] = slice(start, start + x.shape[1])
+                start += x.shape[1]
         noisy = clean
         if self.noise_on:
             if self._noise is None:
