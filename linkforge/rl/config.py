@@ -268,11 +268,15 @@ def check_terms(doc: dict) -> None:
     """Reward and observation term names must be known: the names config.DEFAULTS declares, which
     tests/rl/test_terms.py holds equal to linkforge/rl/mdp's registries (this module stays free of
     torch, so the CLI checks a config before it imports the env)."""
-    scales = (doc.get("rewards") or {}).get("scales") or {}
+    def section(name: str, key: str):
+        sec = doc.get(name)
+        return sec.get(key) if isinstance(sec, dict) else None
+
+    scales = section("rewards", "scales")
     for name in scales if isinstance(scales, dict) else ():
         if name not in DEFAULTS["rewards"]["scales"]:
             raise _unknown_term("reward", f"rewards.scales.{name}", name, DEFAULTS["rewards"]["scales"])
-    terms = (doc.get("observations") or {}).get("terms")
+    terms = section("observations", "terms")
     for name in terms if isinstance(terms, list) else ():
         if name not in DEFAULTS["observations"]["terms"]:
             raise _unknown_term("observation", "observations.terms", name, DEFAULTS["observations"]["terms"])
@@ -285,7 +289,8 @@ def check_config_doc(doc: dict, where: str = "config") -> None:
     names, and no terrain kind that the command line would then silently replace."""
     from linkforge.inputs import SchemaError, check_schema
 
-    check_terms(doc) if isinstance(doc, dict) else None
+    if isinstance(doc, dict):
+        check_terms(doc)
     try:
         check_schema(doc, schema(), error=ConfigError)
     except SchemaError as exc:  # pragma: no cover - error=ConfigError

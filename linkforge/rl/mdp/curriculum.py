@@ -6,6 +6,8 @@ state is drawn (so a new terrain level takes effect in the same reset).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import torch
 
 from linkforge.rl.mdp.terms import Registry, resolve_params
@@ -30,10 +32,18 @@ def terrain_levels(env, ids, p):
                                     env.gen)
 
 
+@dataclass(frozen=True)
+class CurriculumTerm:
+    name: str
+    func: object
+    params: dict
+
+
 class CurriculumManager:
     def __init__(self, env):
-        self.terms = [(d.name, d.func, resolve_params(env.cfg, d.params)) for d in CURRICULA if d.active(env)]
+        self.terms = [CurriculumTerm(d.name, d.func, resolve_params(env.cfg, d.params))
+                      for d in CURRICULA if d.active(env)]
 
     def on_reset(self, env, ids: torch.Tensor) -> None:
-        for _, func, params in self.terms:
-            func(env, ids, params)
+        for t in self.terms:
+            t.func(env, ids, t.params)

@@ -103,33 +103,45 @@ def push(env, p):
     env.backend.set_state(ids, qpos, qvel)
 
 
+@dataclass(frozen=True)
+class EventTerm:
+    """An event term as a config builds it: function, mode, parameters, and for an interval term
+    its period in policy steps."""
+
+    name: str
+    func: object
+    mode: str
+    params: dict
+    every: int = 0
+
+
 class EventManager:
-    """The active event terms of each mode; interval terms with their period in policy steps."""
+    """The active event terms, by mode, in registration order."""
 
     def __init__(self, env):
-        self.startup, self.reset, self.interval = [], [], []
+        self.terms: list[EventTerm] = []
         for d in EVENTS:
             if not d.active(env):
                 continue
-            params = resolve_params(env.cfg, d.params)
             mode = d.meta["mode"]
-            if mode == "interval":
-                every = int(math.ceil(float(lookup(env.cfg, d.meta["interval"])) / env.dt))
-                if every > 0:
-                    self.interval.append((d.func, params, every))
-            else:
-                {"startup": self.startup, "reset": self.reset}[mode].append((d.func, params))
+            every = int(math.ceil(float(lookup(env.cfg, d.meta["interval"])) / env.dt)) if mode == "interval" else 0
+            if mode == "interval" and every <= 0:
+                continue  # an interval of 0 s: off
+            self.terms.append(EventTerm(d.name, d.func, mode, resolve_params(env.cfg, d.params), every))
+        self.startup = [t for t in self.terms if t.mode == "startup"]
+        self.reset = [t for t in self.terms if t.mode == "reset"]
+        self.interval = [t for t in self.terms if t.mode == "interval"]
 
     def on_startup(self, env) -> None:
-        for func, params in self.startup:
-            func(env, params)
+        for t in self.startup:
+            t.func(env, t.params)
 
     def on_reset(self, env, ids: torch.Tensor, state: ResetState) -> None:
-        for func, params in self.reset:
-            func(env, ids, state, params)
+        for t in self.reset:
+            t.func(env, ids, state, t.params)
 
     def on_step(self, env, step: int) -> None:
         """After policy step number `step` (1, 2, ... over the run)."""
-        for func, params, every in self.interval:
-            if step % every == 0:
-                func(env, params)
+        for t in self.interval:
+            if step % t.every == 0:
+                t.func(env, t.params)

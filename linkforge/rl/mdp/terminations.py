@@ -7,6 +7,8 @@ physics went wrong is reset by the env itself (it is not part of the MDP).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import torch
 
 from linkforge.rl.mdp.terms import Registry, resolve_params
@@ -39,18 +41,29 @@ def time_out(env, p):
     return env.episode_length_buf >= env.max_episode_length
 
 
+@dataclass(frozen=True)
+class TerminationTerm:
+    """A termination term as a config builds it: function, parameters, and whether it is a time-out."""
+
+    name: str
+    func: object
+    params: dict
+    time_out: bool = False
+
+
 class TerminationManager:
     def __init__(self, env):
-        self.terms = [(d.name, d.func, resolve_params(env.cfg, d.params), bool(d.meta.get("time_out", False)))
+        self.terms = [TerminationTerm(d.name, d.func, resolve_params(env.cfg, d.params),
+                                      bool(d.meta.get("time_out", False)))
                       for d in TERMINATIONS if d.active(env)]
 
     def compute(self, env) -> tuple[torch.Tensor, torch.Tensor]:
         """(fallen, timed out), (N,) bool each."""
         fallen = torch.zeros(env.num_envs, dtype=torch.bool, device=env.device)
         timed_out = torch.zeros_like(fallen)
-        for _, func, params, is_time_out in self.terms:
-            if is_time_out:
-                timed_out |= func(env, params)
+        for t in self.terms:
+            if t.time_out:
+                timed_out |= t.func(env, t.params)
             else:
-                fallen |= func(env, params)
+                fallen |= t.func(env, t.params)
         return fallen, timed_out
