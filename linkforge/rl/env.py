@@ -361,9 +361,7 @@ class LinkforgeEnv(_VecEnvBase):
         self.energy[ids] = 0.0
         self.episode_length_buf[ids] = 0
         self.commands.resample(ids)
-        if self.cfg["commands"]["heading_command"]:
-            err = torch.remainder(self.commands.heading[ids] - state.yaw + math.pi, 2 * math.pi) - math.pi
-            self.commands.commands[ids, 2] = torch.clip(0.5 * err, -1.0, 1.0)
+        self.commands.update_yaw_rate(state.yaw, ids)
 
     def _compute_observations(self):
         noisy, clean = self.observation_manager.compute(self)

@@ -49,9 +49,15 @@ class VelocityCommands:
         small = torch.norm(self.commands[ids, :2], dim=1) < c["zero_below"]
         self.commands[ids, :2] *= (~small).float().unsqueeze(1)
 
-    def update_yaw_rate(self, yaw: torch.Tensor) -> None:
-        """Heading mode: yaw rate = clip(heading_gain * wrapped heading error, -1, 1) (legged_gym: gain 0.5)."""
+    def update_yaw_rate(self, yaw: torch.Tensor, ids: torch.Tensor | None = None) -> None:
+        """Heading mode: yaw rate = clip(heading_gain * wrapped heading error, -1, 1) (legged_gym: gain 0.5),
+        for all robots or, with ids, those robots (yaw then holds theirs)."""
         if not self.cfg["heading_command"]:
             return
-        err = torch.remainder(self.heading - yaw + math.pi, 2 * math.pi) - math.pi
-        self.commands[:, 2] = torch.clip(float(self.cfg.get("heading_gain", 0.5)) * err, -1.0, 1.0)
+        target = self.heading if ids is None else self.heading[ids]
+        err = torch.remainder(target - yaw + math.pi, 2 * math.pi) - math.pi
+        rate = torch.clip(float(self.cfg.get("heading_gain", 0.5)) * err, -1.0, 1.0)
+        if ids is None:
+            self.commands[:, 2] = rate
+        else:
+            self.commands[ids, 2] = rate
