@@ -17,6 +17,8 @@ LIMBS = ("bennett", "planar", "spherical", "bennett-wheel")
 MODELS = ("closed", "open-chain")
 TERRAINS = terrain_names("train")  # linkforge.terrain's registry: flat, rough, course-types
 BACKENDS = ("mujoco", "warp")
+SOLVERS = ("", "newton", "cg", "pgs")  # sim.solver ("": the model's)
+CONES = ("", "pyramidal", "elliptic")  # sim.cone ("": the model's)
 CONFIG_DIR = Path(__file__).parent / "configs"
 
 
@@ -42,6 +44,13 @@ DEFAULTS: dict = {
         "decimation": 4,  # physics steps per policy step: 50 Hz policy
         "substeps": 1,  # physics steps per dt (a smaller step for the same policy rate when a model needs it)
         "solver_iterations": 0,  # 0: keep the model's
+        # MuJoCo solver options (linkforge.rl.scene.apply_sim_options); "" / 0 keep the model's (robot.xml's,
+        # else MuJoCo's: Newton, 50 line-search iterations, tolerance 1e-8, pyramidal cone).
+        # docs/training.md "Physics speed and fidelity" measures each (benchmarks/physics.py).
+        "solver": "",  # "", "newton", "cg" or "pgs"
+        "ls_iterations": 0,
+        "tolerance": 0.0,
+        "cone": "",  # "", "pyramidal" or "elliptic"
         "max_joint_vel": 100.0,  # rad/s; beyond it a robot counts as unstable and is reset
         "max_base_vel": 20.0,  # m/s
     },
@@ -285,6 +294,13 @@ def validate(cfg: dict) -> None:
     _positive("sim.dt", s["dt"])
     _int_in("sim.decimation", s["decimation"], 1, 1000)
     _int_in("sim.substeps", s["substeps"], 1, 1000)
+    _int_in("sim.solver_iterations", s["solver_iterations"], 0, 100000)
+    _int_in("sim.ls_iterations", s["ls_iterations"], 0, 100000)
+    _positive("sim.tolerance", s["tolerance"], zero_ok=True)
+    if s["solver"] not in SOLVERS:
+        raise ConfigError(f"sim.solver = {s['solver']!r} is unknown: choose one of {', '.join(map(repr, SOLVERS))}")
+    if s["cone"] not in CONES:
+        raise ConfigError(f"sim.cone = {s['cone']!r} is unknown: choose one of {', '.join(map(repr, CONES))}")
     for k in cfg["rewards"]["scales"]:
         if k not in DEFAULTS["rewards"]["scales"]:
             raise ConfigError(f"reward = {k!r} is unknown: valid terms are {', '.join(DEFAULTS['rewards']['scales'])}")

@@ -22,7 +22,7 @@ from tensordict import TensorDict
 
 from linkforge.rl import rewards as R
 from linkforge.rl.config import ConfigError, load_config
-from linkforge.rl.scene import LEGS, load_scene, robot_xml_path, variants
+from linkforge.rl.scene import LEGS, apply_sim_options, load_scene, robot_xml_path, variants
 from linkforge.rl.velocity import VelocityCommands
 from linkforge.terrain import Terrain, training_terrain
 from linkforge.terrain.grid import update_levels
@@ -103,8 +103,7 @@ class LinkforgeEnv(_VecEnvBase):
         stall = stall * float(c["torque_scale"])
         m.actuator_ctrlrange[:] = np.stack([-stall, stall], axis=1)
         m.actuator_forcerange[:] = np.stack([-stall, stall], axis=1)
-        if s["solver_iterations"]:
-            m.opt.iterations = int(s["solver_iterations"])
+        apply_sim_options(m, s)  # the sim section's solver options ("" / 0: the model's)
         self.mj_model, self.info = m, info
         rz = cfg["randomization"]
         nvar = int(rz["model_variants"]) if rz["enabled"] else 1

@@ -148,6 +148,32 @@ def add_ground(spec: mujoco.MjSpec, terrain: Terrain, friction: float = 1.0):
     return g
 
 
+def apply_sim_options(m: mujoco.MjModel, sim: dict) -> None:
+    """The config's `sim` solver options on a compiled scene, in place: solver ("newton", "cg", "pgs"),
+    solver_iterations, ls_iterations, tolerance, cone ("pyramidal", "elliptic"). A missing, empty or
+    zero value keeps the model's own (robot.xml's option element, else MuJoCo's default), so a config
+    written before these keys existed simulates as it did."""
+    solvers = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG,
+               "pgs": mujoco.mjtSolver.mjSOL_PGS}
+    cones = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
+    name = str(sim.get("solver") or "").lower()
+    if name:
+        if name not in solvers:
+            raise SceneError(f"sim.solver = {name!r} is unknown: choose one of {', '.join(solvers)}")
+        m.opt.solver = solvers[name]
+    cone = str(sim.get("cone") or "").lower()
+    if cone:
+        if cone not in cones:
+            raise SceneError(f"sim.cone = {cone!r} is unknown: choose one of {', '.join(cones)}")
+        m.opt.cone = cones[cone]
+    if sim.get("solver_iterations"):
+        m.opt.iterations = int(sim["solver_iterations"])
+    if sim.get("ls_iterations"):
+        m.opt.ls_iterations = int(sim["ls_iterations"])
+    if sim.get("tolerance"):
+        m.opt.tolerance = float(sim["tolerance"])
+
+
 def _dress(spec: mujoco.MjSpec, ground) -> None:
     """For videos only: a sky and a 0.25 m checker on the ground, so that walking shows as motion
     under a tracking camera. Physics is untouched."""
