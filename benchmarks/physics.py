@@ -3,15 +3,17 @@
 For each setting tried (a solver option, a contact filter, a closure form, a timestep, rollout threads or
 batch), on flat ground (a plane) and on the rough training terrain (a heightfield), one table line with
 
-  speed     physics steps/s of `mujoco.rollout` replaying WALKING: the shipped Bennett policy is run in
-            the env with today's settings (64 robots, eight commands: forward, back, sideways, diagonal)
-            and every physics step's full state and PD torque is recorded (the env computes the torque
-            from the state each physics step); the rollout then starts from those recorded states and
-            plays the recorded torques open loop in chunks of --chunk physics steps (0.2 s by default,
-            short enough to stay on the walking states: the drift at a chunk's end is printed). A
-            setting with another timestep replays the same torques held (or averaged) on its grid, and
-            its speed counts simulated time, so "x" is simulated seconds per wall second against
-            today's, timed in the same run, interleaved, as the median of --repeats rounds' ratios.
+  speed     physics steps of `mujoco.rollout` replaying WALKING: the shipped Bennett policy is run in the
+            env with today's settings (64 robots, eight commands: forward, back, sideways, diagonal) and
+            every physics step's full state and PD torque is recorded (the env computes the torque from
+            the state each physics step); the rollout then starts from those recorded states and plays
+            the recorded torques open loop in chunks of --chunk physics steps (0.2 s). With today's model
+            the replay reproduces the walk (the drift at a chunk's end is printed); a setting with another
+            timestep replays the same torques held (or averaged) on its grid. Each setting is timed in
+            adjacent pairs with today's on the same chunks, one rollout thread, as simulated seconds per
+            CPU second of this process (the machine is shared with a training run: CPU time does not count
+            the time the scheduler gives the other jobs; settings with more threads count wall time), and
+            "x today" is the median of --repeats pairs' ratios.
   fidelity  against a tight reference (physics step dt/10, Newton, 1000 iterations, tolerance 1e-10,
             everything else today's), with the policy closed-loop through the env's own step (its PD law
             every physics step of the setting):
@@ -33,7 +35,7 @@ here changes a default. The last line names the fastest setting within the bound
 
     physics: flat <R>x, rough <R>x at equal fidelity (<setting>)
 
-    .venv/bin/python benchmarks/physics.py                      # the full table (about 15 min loaded)
+    .venv/bin/python benchmarks/physics.py --repeats 7          # the full table (about 30 min loaded)
     .venv/bin/python benchmarks/physics.py --settings today,cg,cg+feet --repeats 3 --json out.json
     .venv/bin/python benchmarks/physics.py --tiny               # a smoke run (tests/bench)
 """
@@ -103,6 +105,7 @@ SETTINGS = [
     Setting("elliptic cone", {"cone": "elliptic"}),
     Setting("ccd tol 1e-4", opt={"ccd_tolerance": 1e-4}),
     Setting("ccd it 10", opt={"ccd_iterations": 10}),
+    Setting("native ccd on hfield", opt={"disableflags": 0}),  # before linkforge.rl.scene.HFIELD_DISABLE
     Setting("no leg-leg", collision="no-leg-leg"),
     Setting("left-right legs", collision="left-right"),
     Setting("feet on ground", collision="feet-ground"),
@@ -223,8 +226,9 @@ class Probe:
             n += self.d.ncon
         return n / max(len(flat), 1)
 
-    def contact_classes(self, qpos: np.ndarray) -> dict[str, int]:
-        """Contacts by kind over states: foot-ground, link-ground, base-ground, leg-leg, leg-base."""
+    def contact_classes(self, qpos: np.ndarray) -> tuple[dict[str, int], dict[tuple[str, str], int]]:
+        """Contacts by kind over states (foot-ground, link-ground, base-ground, leg-leg, leg-base), and by
+        geom pair (names)."""
         m, d = self.m, self.d
         leg_of = {}
         for g in range(m.ngeom):
@@ -232,6 +236,8 @@ class Probe:
             leg_of[g] = b[:2] if b[:2] in LEG_BITS else ("base" if b == "base" else "world")
         foot_geoms = {g for g in range(m.ngeom) if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "").endswith("_foot")}
         out = dict.fromkeys(("foot-ground", "link-ground", "base-ground", "leg-leg", "leg-base"), 0)
+        pairs: dict[tuple[str, str], int] = {}
+        name = lambda g: mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or str(g)  # noqa: E731
         for q in qpos.reshape(-1, qpos.shape[-1]):
             d.qpos[:] = q
             mujoco.mj_fwdPosition(m, d)
@@ -243,7 +249,20 @@ class Probe:
                 else:
                     key = "leg-base" if "base" in kinds else "leg-leg"
                 out[key] += 1
-        return out
+                pair = (name(c.geom1), name(c.geom2))
+                pairs[pair] = pairs.get(pair, 0) + 1
+        return out, pairs
+
+
+def contacts_lost(m: mujoco.MjModel, pairs: dict[tuple[str, str], int]) -> int:
+    """How many of the contacts counted in `pairs` (geom names) a scene's contype/conaffinity filter drops."""
+    gid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n)  # noqa: E731
+    lost = 0
+    for (a, b), k in pairs.items():
+        g1, g2 = gid(a), gid(b)
+        if not ((m.geom_contype[g1] & m.geom_conaffinity[g2]) or (m.geom_contype[g2] & m.geom_conaffinity[g1])):
+            lost += k
+    return lost
 
 
 # ----------------------------------------------------------------------------- closed-loop walks
@@ -591,7 +610,8 @@ def run(settings: list[Setting], terrains: list[str], robots: int, record_robots
             log(f"{tname}: recorded {rec['ctrl'].shape[0]} robots x {rec['ctrl'].shape[1]} physics steps of walking; "
                 f"{len(init)} replay chunks of {chunk} steps ({chunk * rec['dt']:.2f} s)")
             sub = rec["state"][:, ::8, 1:1 + case.probe0.m.nq]
-            res["contact_kinds"][tname] = case.probe0.contact_classes(sub)
+            res["contact_kinds"][tname], pairs = case.probe0.contact_classes(sub)
+            res.setdefault("contact_pairs", {})[tname] = {f"{a} / {b}": k for (a, b), k in sorted(pairs.items())}
             log(f"  contacts by kind over {sub.shape[0] * sub.shape[1]} recorded states (today's model): "
                 + ", ".join(f"{k} {v}" for k, v in res["contact_kinds"][tname].items()))
             res["reference"][tname] = case.ref_row
@@ -616,6 +636,7 @@ def run(settings: list[Setting], terrains: list[str], robots: int, record_robots
                     env = make_env(setting_config(case.cfg, s, 1), case.terrain, xml, opt=s.opt)
                 m_s = copy.deepcopy(env.mj_model)
                 env.close()
+                row["contacts_lost"] = contacts_lost(m_s, pairs)
                 replays[(s.name, tname)] = Replay(m_s, init, ctrl, rec["dt"], s, case.probe0.m)
                 if s.name == "today":
                     res["replay_drift_cm"][tname] = 100 * replays[(s.name, tname)].drift(end)
@@ -684,13 +705,17 @@ def _finite(*v) -> bool:
     return all(x is not None and math.isfinite(x) for x in v)
 
 
-def judge(rows: dict, today: dict) -> str:
+def judge(rows: dict, today: dict, robots: int = 8) -> str:
     """'bounds': closure < 1 mm and foot errors < 2 mm on every terrain; 'today': closure < 1 mm and the
-    foot errors no more than 10% (and 0.1 mm) above today's where today's exceed 2 mm; else 'no'."""
+    foot errors no more than 10% (and 0.1 mm) above today's where today's exceed 2 mm; else 'no'. Either
+    way the setting must keep every contact today's walk makes (a filter may only drop pairs that never
+    touched in the recorded walk) and lose no more robots than today's walk plus one (or 10%)."""
     verdict = "bounds"
     for t, r in rows.items():
         vals = (r.get("closure_mm"), r.get("foot_gait_mm"), r.get("foot_walk_mm"))
         if not _finite(*vals) or r["closure_mm"] >= BOUNDS["closure_mm"]:
+            return "no"
+        if r.get("contacts_lost", 0) > 0 or r.get("falls", 0) > today[t].get("falls", 0) + max(1, robots // 10):
             return "no"
         for k in ("foot_gait_mm", "foot_walk_mm"):
             if r[k] < BOUNDS["foot_mm"]:
@@ -711,8 +736,8 @@ def table(res: dict) -> list[str]:
     names = " / ".join(ts)
     lines = [f"| setting | {names} physics steps per CPU-s | {names} x today | closure mm | foot gait mm | "
              f"foot walk p90 mm | vs today max mm | base {res.get('seconds', 5):g} s cm (falls) | vs today cm | "
-             "contacts | fidelity |",
-             "|" + "---|" * 11]
+             "contacts | contacts lost | fidelity |",
+             "|" + "---|" * 12]
     today = res["rows"]["today"]
     for name in res["settings"]:
         rows = res["rows"][name]
@@ -728,20 +753,20 @@ def table(res: dict) -> list[str]:
         lines.append(f"| {name}{same} | {pair('rate', '{:,.0f}')} | {pair('ratio', '{:.2f}')} | {closure:.3f} | "
                      f"{gait:.2f} | {pair('foot_walk_mm', '{:.2f}')} | {pair('foot_walk_vs_today_mm', '{:.2f}')} | "
                      f"{falls} | {pair('base_vs_today_cm', '{:.1f}')} | {pair('contacts', '{:.2f}')} | "
-                     f"{judge(rows, today)} |")
+                     f"{pair('contacts_lost', '{:d}')} | {judge(rows, today, res.get('robots', 8))} |")
     ref = res.get("reference", {})
     if ref:
         falls = " / ".join(f"{_cell(ref[t], 'base_5s_cm', '{:.1f}')} ({ref[t]['falls']})" for t in ts)
         lines.append(f"| reference: dt/10, Newton 1000 it, tol 1e-10 | - | - | "
                      f"{max(ref[t]['closure_mm'] for t in ts):.3f} | 0 | 0 | - | {falls} from a start 1 um away | - | "
-                     + " / ".join(_cell(ref[t], "contacts", "{:.2f}") for t in ts) + " | - |")
+                     + " / ".join(_cell(ref[t], "contacts", "{:.2f}") for t in ts) + " | - | - |")
     return lines
 
 
 def verdict(res: dict) -> str:
     ts = res["terrains"]
     today = res["rows"]["today"]
-    ok = [n for n in res["settings"] if judge(res["rows"][n], today) != "no"]
+    ok = [n for n in res["settings"] if judge(res["rows"][n], today, res.get("robots", 8)) != "no"]
     if not ok:
         return "physics: no setting keeps today's fidelity"
     best = max(ok, key=lambda n: math.prod(res["rows"][n][t]["ratio"] for t in ts))
@@ -783,7 +808,7 @@ def main(argv=None):
     t0 = time.time()
     res = run([by_name[n] for n in names], terrains, a.robots, a.record_robots, a.record_seconds, a.seconds,
               a.chunk, a.repeats, a.unit, a.horizon, a.gait_seconds)
-    res["seconds"] = a.seconds
+    res["seconds"], res["robots"] = a.seconds, a.robots
     res["machine"] = {"cpu": platform.processor() or platform.machine(), "cores": os.cpu_count(),
                       "load_end": os.getloadavg()[0], "mujoco": mujoco.__version__, "wall_s": time.time() - t0}
     print()
