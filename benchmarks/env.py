@@ -9,10 +9,14 @@ first 48 observations: it is blind, the height samples come after them), prints 
   raw:  `mujoco.rollout` of the same compiled model replaying the torques the env applied: every physics
         step's state and torque of the same walk is recorded, then rolled out open loop from those states in
         chunks of --chunk steps on all threads (benchmarks/physics.py's replay)
-and their ratio (target >= 95%, issue 17), as medians over --repeats interleaved rounds. Until issue 17 the
+and their ratio (target >= 95%, issue 17), as medians over --repeats interleaved rounds: per wall second,
+and per CPU second of this process (all its threads; on a machine shared with a training run the wall
+figures move by 2x from round to round, CPU time does not count the time the other jobs get). "raw 1
+step/call" is the replay's CPU rate when each call steps one physics step, as the env's backend calls
+`mujoco.rollout`, against the chunked replay's: the share of the env's overhead that is the call pattern. Until issue 17 the
 raw limit rolled out zero torque: a limp robot collapsing onto its links, another contact load than walking.
 
-    .venv/bin/python benchmarks/env.py [--envs 256] [--seconds 4] [--repeats 5] [--json out.json]
+    .venv/bin/python benchmarks/env.py [--envs 256] [--seconds 3] [--repeats 9] [--json out.json]
 """
 
 from __future__ import annotations
@@ -40,26 +44,37 @@ from linkforge.rl.policy import load_policy  # noqa: E402
 OBS = 48  # the shipped policy's observations (the proprioceptive terms; height samples follow them)
 
 
-def env_rate(env: LinkforgeEnv, policy, seconds: float) -> tuple[float, float]:
-    """(robot-steps/s of env.step alone, policy forward passes' share of the loop's time)."""
+def env_rate(env: LinkforgeEnv, policy, seconds: float) -> tuple[float, float, float]:
+    """(robot-steps per wall second of env.step alone, per CPU second of this process (all threads), the
+    policy forward passes' share of the loop's wall time)."""
     obs = env.get_observations()
-    steps, t_env, t_pol, t0 = 0, 0.0, 0.0, time.perf_counter()
+    steps, t_env, c_env, t_pol, t0 = 0, 0.0, 0.0, 0.0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
         a0 = time.perf_counter()
         a = policy(obs["policy"][:, :OBS])
-        a1 = time.perf_counter()
+        a1, c1 = time.perf_counter(), time.process_time()
         obs, *_ = env.step(a)
         t_env += time.perf_counter() - a1
+        c_env += time.process_time() - c1
         t_pol += a1 - a0
         steps += env.num_envs
-    return steps / t_env, t_pol / max(t_env + t_pol, 1e-9)
+    return steps / t_env, steps / c_env, t_pol / max(t_env + t_pol, 1e-9)
+
+
+def raw_rate(replay: Replay, seconds: float) -> tuple[float, float]:
+    """(physics steps per wall second, per CPU second) of the replay, whole passes over its chunks."""
+    steps, cpu, wall = 0, 0.0, 0.0
+    while steps == 0 or wall < seconds:
+        n, c, w = replay.time_rows(0, len(replay.init))
+        steps, cpu, wall = steps + n, cpu + c, wall + w
+    return steps / wall, steps / cpu
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--envs", type=int, default=256)
-    ap.add_argument("--seconds", type=float, default=4.0, help="per timing, per round")
-    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--seconds", type=float, default=3.0, help="per timing, per round")
+    ap.add_argument("--repeats", type=int, default=9)
     ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--chunk", type=int, default=40, help="physics steps per replayed chunk")
     ap.add_argument("--record-seconds", type=float, default=1.0)
@@ -73,7 +88,7 @@ def main(argv=None):
           f"{os.getloadavg()[0]:.1f}; mujoco {mujoco.__version__}; {args.envs} robots, {args.threads} threads; "
           f"medians of {args.repeats} rounds")
     print(f"{'terrain':<8} {'raw physics/s':>14} {'env robot-steps/s':>18} {'x decimation':>13} {'ratio':>7} "
-          f"{'policy share':>13}")
+          f"{'CPU ratio':>11} {'raw 1 step/call':>18} {'policy share':>13}")
     for terrain in args.terrains.split(","):
         over = {"env": {"num_envs": args.envs, "nthread": args.threads},
                 "terrain": {"kind": terrain, "measure_heights": terrain != "flat"}}
@@ -83,23 +98,35 @@ def main(argv=None):
         init, ctrl, _, variant = chunks(rec, args.chunk)
         replay = Replay(env.mj_model, init, ctrl, rec["dt"], Setting("today", nthread=args.threads), env.mj_model,
                         env.models, variant)
-        envs, raws, ratios, shares = [], [], [], []
+        # the same walk rolled out one physics step per call, as the env's backend calls it (mj_setState each
+        # step, the solver's warm start taken from whichever world the thread stepped before)
+        i1, c1, _, v1 = chunks(rec, 1)
+        single = Replay(env.mj_model, i1, c1, rec["dt"], Setting("today", nthread=args.threads), env.mj_model,
+                        env.models, v1)
+        envs, raws, ratios, shares, cpu_ratios, single_cpu = [], [], [], [], [], []
         for _ in range(args.repeats):
-            rate, share = env_rate(env, policy, args.seconds)
-            raw = replay.rate(args.seconds)
+            rate, rate_cpu, share = env_rate(env, policy, args.seconds)
+            raw, raw_cpu = raw_rate(replay, args.seconds)
+            single_cpu.append(raw_rate(single, args.seconds)[1] / raw_cpu)
             envs.append(rate)
             raws.append(raw)
             shares.append(share)
             ratios.append(rate * env.nsub / raw)
+            cpu_ratios.append(rate_cpu * env.nsub / raw_cpu)
         replay.close()
+        single.close()
         dec = env.nsub
         env.close()
         rate, raw, ratio = statistics.median(envs), statistics.median(raws), statistics.median(ratios)
+        cpu_ratio = statistics.median(cpu_ratios)
         rows.append({"terrain": terrain, "raw_physics_steps_per_s": raw, "env_steps_per_s": rate,
                      "physics_steps_per_s": rate * dec, "ratio": ratio, "ratios": ratios, "env_rates": envs,
+                     "cpu_ratio": cpu_ratio, "cpu_ratios": cpu_ratios,
+                     "nstep1_cpu_ratio": statistics.median(single_cpu), "nstep1_cpu_ratios": single_cpu,
                      "raw_rates": raws, "policy_share": statistics.median(shares), "envs": args.envs,
                      "threads": args.threads, "replay_chunks": len(init), "chunk": args.chunk})
         print(f"{terrain:<8} {raw:>14.0f} {rate:>18.0f} {rate * dec:>13.0f} {100 * ratio:>6.1f}% "
+              f"{100 * cpu_ratio:>10.1f}% {100 * statistics.median(single_cpu):>17.1f}% "
               f"{100 * statistics.median(shares):>12.1f}%", flush=True)
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
