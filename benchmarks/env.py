@@ -13,7 +13,9 @@ and their ratio (target >= 95%, issue 17), as medians over --repeats interleaved
 and per CPU second of this process (all its threads; on a machine shared with a training run the wall
 figures move by 2x from round to round, CPU time does not count the time the other jobs get). "raw 1
 step/call" is the replay's CPU rate when each call steps one physics step, as the env's backend calls
-`mujoco.rollout`, against the chunked replay's: the share of the env's overhead that is the call pattern. Until issue 17 the
+`mujoco.rollout`, against the chunked replay's: the share of the env's overhead that is the call pattern;
+"in backend.step" the share of env.step's wall time inside the backend's step (the rollout call and its
+copies; the rest is the env's torch code: PD law, rewards, observations, resets). Until issue 17 the
 raw limit rolled out zero torque: a limp robot collapsing onto its links, another contact load than walking.
 
     .venv/bin/python benchmarks/env.py [--envs 256] [--seconds 3] [--repeats 9] [--json out.json]
@@ -44,10 +46,20 @@ from linkforge.rl.policy import load_policy  # noqa: E402
 OBS = 48  # the shipped policy's observations (the proprioceptive terms; height samples follow them)
 
 
-def env_rate(env: LinkforgeEnv, policy, seconds: float) -> tuple[float, float, float]:
+def env_rate(env: LinkforgeEnv, policy, seconds: float) -> tuple[float, float, float, float]:
     """(robot-steps per wall second of env.step alone, per CPU second of this process (all threads), the
-    policy forward passes' share of the loop's wall time)."""
+    policy forward passes' share of the loop's wall time, the share of env.step's wall time spent inside
+    the backend's step: the rollout call and its state copies)."""
     obs = env.get_observations()
+    b = env.backend
+    inner, t_b = b.step, [0.0]
+
+    def step(ctrl):
+        w = time.perf_counter()
+        inner(ctrl)
+        t_b[0] += time.perf_counter() - w
+
+    b.step = step
     steps, t_env, c_env, t_pol, t0 = 0, 0.0, 0.0, 0.0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
         a0 = time.perf_counter()
@@ -58,7 +70,8 @@ def env_rate(env: LinkforgeEnv, policy, seconds: float) -> tuple[float, float, f
         c_env += time.process_time() - c1
         t_pol += a1 - a0
         steps += env.num_envs
-    return steps / t_env, steps / c_env, t_pol / max(t_env + t_pol, 1e-9)
+    b.step = inner
+    return steps / t_env, steps / c_env, t_pol / max(t_env + t_pol, 1e-9), t_b[0] / t_env
 
 
 def raw_rate(replay: Replay, seconds: float) -> tuple[float, float]:
@@ -88,7 +101,7 @@ def main(argv=None):
           f"{os.getloadavg()[0]:.1f}; mujoco {mujoco.__version__}; {args.envs} robots, {args.threads} threads; "
           f"medians of {args.repeats} rounds")
     print(f"{'terrain':<8} {'raw physics/s':>14} {'env robot-steps/s':>18} {'x decimation':>13} {'ratio':>7} "
-          f"{'CPU ratio':>11} {'raw 1 step/call':>18} {'policy share':>13}")
+          f"{'CPU ratio':>11} {'raw 1 step/call':>18} {'in backend.step':>15} {'policy share':>13}")
     for terrain in args.terrains.split(","):
         over = {"env": {"num_envs": args.envs, "nthread": args.threads},
                 "terrain": {"kind": terrain, "measure_heights": terrain != "flat"}}
@@ -103,9 +116,10 @@ def main(argv=None):
         i1, c1, _, v1 = chunks(rec, 1)
         single = Replay(env.mj_model, i1, c1, rec["dt"], Setting("today", nthread=args.threads), env.mj_model,
                         env.models, v1)
-        envs, raws, ratios, shares, cpu_ratios, single_cpu = [], [], [], [], [], []
+        envs, raws, ratios, shares, cpu_ratios, single_cpu, in_backend = [], [], [], [], [], [], []
         for _ in range(args.repeats):
-            rate, rate_cpu, share = env_rate(env, policy, args.seconds)
+            rate, rate_cpu, share, backend_share = env_rate(env, policy, args.seconds)
+            in_backend.append(backend_share)
             raw, raw_cpu = raw_rate(replay, args.seconds)
             single_cpu.append(raw_rate(single, args.seconds)[1] / raw_cpu)
             envs.append(rate)
@@ -123,11 +137,12 @@ def main(argv=None):
                      "physics_steps_per_s": rate * dec, "ratio": ratio, "ratios": ratios, "env_rates": envs,
                      "cpu_ratio": cpu_ratio, "cpu_ratios": cpu_ratios,
                      "nstep1_cpu_ratio": statistics.median(single_cpu), "nstep1_cpu_ratios": single_cpu,
+                     "backend_share": statistics.median(in_backend),
                      "raw_rates": raws, "policy_share": statistics.median(shares), "envs": args.envs,
                      "threads": args.threads, "replay_chunks": len(init), "chunk": args.chunk})
         print(f"{terrain:<8} {raw:>14.0f} {rate:>18.0f} {rate * dec:>13.0f} {100 * ratio:>6.1f}% "
               f"{100 * cpu_ratio:>10.1f}% {100 * statistics.median(single_cpu):>17.1f}% "
-              f"{100 * statistics.median(shares):>12.1f}%", flush=True)
+              f"{100 * statistics.median(in_backend):>14.1f}% {100 * statistics.median(shares):>12.1f}%", flush=True)
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
     return rows
