@@ -32,7 +32,7 @@ from linkforge.rl.mdp.observations import ObservationManager
 from linkforge.rl.mdp.rewards import RewardManager, RewardState
 from linkforge.rl.mdp.terminations import TerminationManager
 from linkforge.rl.robot import design_of_env
-from linkforge.rl.scene import LEGS, load_scene, robot_xml_path
+from linkforge.rl.scene import LEGS, apply_sim_options, load_scene, robot_xml_path
 from linkforge.rl.velocity import VelocityCommands
 from linkforge.terrain import Terrain, training_terrain
 
@@ -100,8 +100,7 @@ class LinkforgeEnv(_VecEnvBase):
         stall = stall * float(c["torque_scale"])
         m.actuator_ctrlrange[:] = np.stack([-stall, stall], axis=1)
         m.actuator_forcerange[:] = np.stack([-stall, stall], axis=1)
-        if s["solver_iterations"]:
-            m.opt.iterations = int(s["solver_iterations"])
+        apply_sim_options(m, s)  # the sim section's solver options ("" / 0: the model's)
         self.mj_model, self.info = m, info
         self.models = [m]
         self.event_manager = EventManager(self)
