@@ -31,6 +31,7 @@ LAZY_COMMANDS = {
     "export-policy": "linkforge.rl.commands:export_policy",
     "bench": "linkforge.bench.commands:bench",
     "study": "linkforge.bench.commands:study",
+    "sweep": "linkforge.sweep.commands:sweep",
     "view": "linkforge.view.commands:view",
 }
 
