@@ -108,7 +108,7 @@ def sweep(config_path, out, type_, alpha, beta, a, b, motor, envs, iterations, e
 
         with Progress(TextColumn("sweep"), BarColumn(), TextColumn("{task.fields[line]}"), TimeElapsedColumn(),
                       console=console) as bar:
-            task = bar.add_task("sweep", total=len(points), line="starting Ray")
+            task = bar.add_task("sweep", total=len(points), line="")
 
             def progress(st):
                 now = st["trials"]
@@ -118,6 +118,9 @@ def sweep(config_path, out, type_, alpha, beta, a, b, motor, envs, iterations, e
                            line=line(st) + (f" ({detail})" if detail else ""))
 
             result = run_sweep(cfg, out, points, progress=progress, on_event=bar.console.print, command_line=command)
+            bar.update(task, total=max(1, result["ran"]), completed=max(1, result["ran"]),
+                       line=f"{result['ran'] - result['failed']} done, {result['failed']} failed"
+                       + (f", {result['skipped']} finished earlier" if result["skipped"] else ""))
     click.echo(f"sweep: {result['trials']} designs, {result['ran']} run, {result['skipped']} skipped (finished "
                f"earlier), {result['failed']} failed, {result['wall_s']:.0f} s -> {out / 'results.csv'}")
     return 1 if result["failed"] else 0

@@ -183,6 +183,13 @@ def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=
                     rec = ray.get(ref)
                 except ray.exceptions.RayError as exc:
                     one, retry, text = _failure(ray, exc)
+                    if node is None:  # the start report may arrive after a quick failure: ask again
+                        try:
+                            snap = ray.get(tracker.snapshot.remote(), timeout=10)
+                        except Exception:  # noqa: BLE001 - the node is a nicety of the record
+                            pass
+                        started = snap.get(tid, {})
+                        node = started.get("node_id") if started.get("attempt") == attempt else None
                     history[tid].append({"attempt": attempt, "status": "failed", "error": one, "node_id": node,
                                          "ended": time.time()})
                     _write_error(trial_dir(spec), attempt, text)

@@ -1,0 +1,122 @@
+"""The sweep's config and command line: everything bad is one line and exit 2 before Ray starts or a file is
+written; the walking criterion is benchmarks/train.py's."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+
+import pytest
+from click.testing import CliRunner
+
+from linkforge.sweep.config import DEFAULTS, load_sweep_config, plan
+from linkforge.sweep.errors import SweepError
+from tests.conftest import ROOT
+
+
+def _cli(args, cwd):
+    from linkforge.cli import cli
+
+    os.chdir(cwd)
+    res = CliRunner().invoke(cli, [str(a) for a in args])
+    return res.exit_code, res.stdout, res.stderr
+
+
+@pytest.fixture
+def in_tmp(tmp_path):
+    old = os.getcwd()
+    yield tmp_path
+    os.chdir(old)
+
+
+def test_the_walking_criterion_is_benchmarks_train_py():
+    spec = importlib.util.spec_from_file_location("lf_bench_train", ROOT / "benchmarks" / "train.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    w = DEFAULTS["walk"]
+    assert (w["speed"], w["target"], w["max_falls"]) == (mod.SPEED, mod.TARGET, mod.MAX_FALLS)
+    assert (w["seconds"], w["warmup"]) == (8.0, 2.0)  # measure(): evaluate(seconds=8 by default, warmup_s=2.0)
+
+
+def test_flags_override_the_file(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('[grid]\ntype = "planar"\na = [0.12, 0.134]\n[train]\nenvs = 64\n[evaluate]\nspeeds = [0.3]\n')
+    cfg = load_sweep_config(f, types="bennett,planar,spherical", alpha="20:40:10", a=None, envs=8, iterations=3,
+                            robots=2)
+    assert cfg["grid"]["type"] == "bennett" and cfg["grid"]["anchors"] == ["planar", "spherical"]
+    assert cfg["grid"]["alpha_deg"] == "20:40:10" and cfg["grid"]["a"] == [0.12, 0.134]
+    assert cfg["train"]["envs"] == 8 and cfg["train"]["max_iterations"] == 3
+    assert cfg["walk"]["robots"] == cfg["evaluate"]["robots"] == 2 and cfg["evaluate"]["speeds"] == [0.3]
+    pts = plan(cfg)
+    assert [p.slug for p in pts] == ["bennett-alpha20-a0.12", "bennett-alpha20-a0.134", "bennett-alpha30-a0.12",
+                                     "bennett-alpha30-a0.134", "bennett-alpha40-a0.12", "bennett-alpha40-a0.134",
+                                     "planar-preset", "spherical-preset"]
+
+
+@pytest.mark.parametrize("toml,says", [
+    ("[grid]\ngama = [1]\n", "'grid.gama' is unknown"),
+    ("[trian]\nenvs = 4\n", "'trian' is unknown"),
+    ("[train]\nenvs = 'many'\n", "train.envs"),
+    ("[grid]\nalpha_deg = '50:10:10'\n", "below start"),
+    ("[evaluate]\nspeeds = []\n", "empty"),
+    ("[evaluate]\nwarmup = 9.0\n", "shorter than"),
+    ("[train]\nterrain = 'course'\n", "train terrain"),
+    ("[train]\noverrides = {rewards = {scales = {flying = 1.0}}}\n", "train overrides for bennett"),
+    ("[train]\ninit_from = '/nonexistent/{type}'\n", "does not exist for the bennett designs"),
+    ("[train]\ndevice = 'cuda'\n", "gpus-per-trial"),
+    ("[grid]\nanchors = ['wheel']\n", "anchor = 'wheel' is unknown"),
+])
+def test_bad_config_file(tmp_path, toml, says):
+    f = tmp_path / "s.toml"
+    f.write_text(toml)
+    with pytest.raises(SweepError) as e:
+        plan(load_sweep_config(f))
+    assert says in str(e.value)
+
+
+def _userdir(ws):
+    d = ws / "mine"
+    d.mkdir()
+    (d / "notes.txt").write_text("user data")
+    return d
+
+
+@pytest.mark.parametrize("args,says", [
+    (["--alpha", ""], "none empty"),
+    (["--alpha", "20,40", "--type", "planar"], "not a parameter of a planar loop"),
+    (["--a", "0.01"], "grid point bennett a=0.01"),
+    (["--type", "bennett,lava"], "type = 'lava' is unknown"),
+    (["--motor", "V8"], "motor = 'V8' is unknown"),
+    (["--address", "lava"], "address = 'lava' is invalid"),
+    (["--cpus-per-trial", "0"], "cpus-per-trial"),
+    (["--robots", "0"], "robots"),
+    (["--init-from", "@missing"], "does not exist"),
+    (["--config", "@toml"], "is not valid TOML"),
+    (["--out", "@userdir"], "linkforge did not write"),
+    (["--out", "@file"], "is a file"),
+])
+def test_refusals_are_one_line_before_ray(in_tmp, args, says):
+    import ray
+
+    ws = in_tmp
+    (ws / "a-file").write_text("mine")
+    (ws / "t.toml").write_text("[grid\nx = ")
+    subs = {"@missing": str(ws / "nope"), "@toml": str(ws / "t.toml"), "@userdir": None, "@file": str(ws / "a-file")}
+    argv = ["sweep", "--out", str(ws / "new"), "--envs", "4", "--iterations", "1"]
+    for a in args:
+        if a == "@userdir":
+            a = str(_userdir(ws))
+        argv.append(subs.get(a) or a)
+    before = sorted(p.relative_to(ws) for p in ws.rglob("*"))
+    rc, out, err = _cli(argv, ws)
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert rc == 2, (argv, rc, out, err)
+    assert len(lines) == 1 and lines[0].startswith("linkforge: "), err
+    assert says in lines[0], lines[0]
+    assert sorted(p.relative_to(ws) for p in ws.rglob("*")) == before  # nothing written, no half a sweep
+    assert not ray.is_initialized()
+
+
+def test_help_names_the_engine(in_tmp):
+    rc, out, _ = _cli(["sweep", "--help"], in_tmp)
+    assert rc == 0 and "--address" in out and "--cpus-per-trial" in out and "Ray" in out
