@@ -40,7 +40,7 @@ def _eta(s) -> str:
 @click.option("--iterations", type=Bounded("iterations", 1, 10**7, integer=True), default=None,
               help="PPO iterations per design at most (default 100); training stops earlier once the design walks.")
 @click.option("--eval-every", type=Bounded("eval-every", 1, 10**7, integer=True), default=None,
-              help="Iterations between walking checks (default 20).")
+              help="Iterations between walking checks (default 10).")
 @click.option("--robots", type=Bounded("robots", 1, 4096, integer=True), default=None,
               help="Robots of every walking check and evaluation (default 16).")
 @click.option("--init-from", "init_from", default=None, metavar="PATH",

@@ -31,7 +31,7 @@ DEFAULTS: dict = {
         "model": "closed",
         "envs": 512,  # robots stepped together (the rl package's per-limb configs, sized for 2 cores)
         "max_iterations": 100,  # PPO iterations at most; training stops earlier once the design walks
-        "eval_every": 20,  # iterations between walking checks (and checkpoints)
+        "eval_every": 10,  # iterations between walking checks (and checkpoints)
         # "shipped": fine-tune examples/policies/<type> (the flat-terrain policies); a path (may hold {type}):
         # start from that policy; "": from scratch
         "init_from": "shipped",

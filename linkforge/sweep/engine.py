@@ -19,6 +19,7 @@ where and their training iteration, for the progress line.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import math
 import os
@@ -138,25 +139,35 @@ def _failure(ray, exc: BaseException) -> tuple[str, bool, str]:
     return one, not isinstance(cause, LinkforgeError), text
 
 
+@contextlib.contextmanager
+def ray_session(rcfg: dict):
+    """Connect (linkforge.sweep.engine.connect), refuse a cluster where no node fits one trial, yield how many
+    trials run at once; a Ray this started is shut down on the way out."""
+    ray = _ray()
+    owned = connect(rcfg)
+    try:
+        yield check_fits(rcfg)
+    finally:
+        if owned:
+            ray.shutdown()
+
+
 def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=None, on_event=None,
-               prior_walls=()) -> None:
-    """Run every spec as a Ray task until it succeeds or its attempts are spent.
+               prior_walls=(), n_slots: int = 1) -> None:
+    """Run every spec as a Ray task (inside `ray_session`) until it succeeds or its attempts are spent.
 
     trial_dir(spec) -> the trial's folder; on_record(spec, record) gets each final record (status ok or failed,
     with `attempts`); on_progress(state) about once a second; on_event(text) for a line worth printing."""
     ray = _ray()
-    owned = connect(rcfg)
     say = on_event or log.info
     inflight: dict = {}
     try:
-        n_slots = check_fits(rcfg)
         task = ray.remote(_trial_task).options(num_cpus=float(rcfg["cpus_per_trial"]),
                                                num_gpus=float(rcfg["gpus_per_trial"]), max_retries=0,
                                                retry_exceptions=False)
         tracker = ray.remote(num_cpus=0)(_Tracker).remote()
         history: dict[str, list] = {s["id"]: [] for s in specs}
         by_id = {s["id"]: s for s in specs}
-        submitted: dict[str, float] = {}
         walls = list(prior_walls)
         done = failed = 0
         max_attempts = 1 + int(rcfg["retries"])
@@ -164,7 +175,6 @@ def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=
         def submit(spec, attempt):
             ref = task.remote(spec, str(trial_dir(spec)), attempt, tracker)
             inflight[ref] = (spec["id"], attempt)
-            submitted[spec["id"]] = time.time()
 
         for s in specs:
             submit(s, 1)
@@ -212,7 +222,7 @@ def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=
                     + (f"walks at iteration {tr.get('walked_at')}" if tr.get("walked") else "did not walk"))
                 on_record(spec, rec)
             if on_progress is not None:
-                on_progress(_state(specs, inflight, snap, done, failed, walls, n_slots, submitted))
+                on_progress(_state(specs, inflight, snap, done, failed, walls, n_slots))
     except BaseException:
         for ref in list(inflight):
             try:
@@ -220,12 +230,9 @@ def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=
             except Exception:  # noqa: BLE001 - best effort on the way out
                 pass
         raise
-    finally:
-        if owned:
-            ray.shutdown()
 
 
-def _state(specs, inflight, snap, done, failed, walls, n_slots, submitted) -> dict:
+def _state(specs, inflight, snap, done, failed, walls, n_slots) -> dict:
     now = time.time()
     live = {tid: a for tid, a in inflight.values()}
     running = {tid: snap[tid] for tid, a in live.items() if tid in snap and snap[tid]["attempt"] == a}

@@ -9,6 +9,7 @@ a changed config makes new trials beside the old ones.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import math
@@ -104,7 +105,7 @@ def run_sweep(cfg: dict, out, points: list | None = None, progress=None, on_even
     from linkforge.bench.aggregate import nan_to_none
     from linkforge.export.writer import write_atomic
     from linkforge.sweep.config import plan
-    from linkforge.sweep.engine import machine_cpus, run_trials
+    from linkforge.sweep.engine import machine_cpus, ray_session, run_trials
     from linkforge.sweep.report import write_report
     from linkforge.sweep.results import write_results
 
@@ -113,31 +114,33 @@ def run_sweep(cfg: dict, out, points: list | None = None, progress=None, on_even
     points = plan(cfg) if points is None else points
     specs = trial_specs(cfg, points)
     t0 = time.time()
-    out.mkdir(parents=True, exist_ok=True)
-    manifest = {"kind": KIND, "linkforge_version": __version__, "command": command_line, "config": cfg,
-                "trials": [s["id"] for s in specs]}
-    write_atomic(out / MANIFEST, json.dumps(nan_to_none(manifest), indent=1) + "\n")
-    records = read_records(out, specs)
+    records = read_records(out, specs) if is_sweep(out) else {}
     todo = [s for s in specs if records.get(s["id"], {}).get("status") != "ok"]
     skipped = len(specs) - len(todo)
-    if skipped:
-        say(f"{skipped} of {len(specs)} trials already finished in {out}: skipped")
     meta = {"command": command_line, "linkforge_version": __version__, "started": t0,
             "driver": f"{platform.node()} ({platform.machine()} {platform.system()}, {machine_cpus()} CPU cores)",
-            "ray": {k: v for k, v in cfg["ray"].items()}}
-    for s in todo:
-        records.pop(s["id"], None)  # a failed row is retried: pending until its new record comes
-    write_results(out, cfg, specs, records, meta)
-
-    def on_record(spec, rec):
-        write_atomic(out / "trials" / spec["id"] / "result.json", json.dumps(nan_to_none(rec), indent=1) + "\n")
-        records[spec["id"]] = rec
+            "ray": dict(cfg["ray"])}
+    with ray_session(cfg["ray"]) if todo else contextlib.nullcontext(0) as n_slots:
+        # Ray is up and a trial fits (or nothing is left to run): only now is the folder written
+        out.mkdir(parents=True, exist_ok=True)
+        manifest = {"kind": KIND, "linkforge_version": __version__, "command": command_line, "config": cfg,
+                    "trials": [s["id"] for s in specs]}
+        write_atomic(out / MANIFEST, json.dumps(nan_to_none(manifest), indent=1) + "\n")
+        if skipped:
+            say(f"{skipped} of {len(specs)} trials already finished in {out}: skipped")
+        for s in todo:
+            records.pop(s["id"], None)  # a failed row is retried: pending until its new record comes
         write_results(out, cfg, specs, records, meta)
 
-    if todo:
-        prior = [float(r.get("wall_s") or 0.0) for r in records.values() if r.get("status") == "ok"]
-        run_trials(todo, lambda s: out / "trials" / s["id"], cfg["ray"], on_record, on_progress=progress,
-                   on_event=say, prior_walls=prior)
+        def on_record(spec, rec):
+            write_atomic(out / "trials" / spec["id"] / "result.json", json.dumps(nan_to_none(rec), indent=1) + "\n")
+            records[spec["id"]] = rec
+            write_results(out, cfg, specs, records, meta)
+
+        if todo:
+            prior = [float(r.get("wall_s") or 0.0) for r in records.values() if r.get("status") == "ok"]
+            run_trials(todo, lambda s: out / "trials" / s["id"], cfg["ray"], on_record, on_progress=progress,
+                       on_event=say, prior_walls=prior, n_slots=n_slots)
     meta["wall_s"] = time.time() - t0
     rows = write_results(out, cfg, specs, records, meta)
     write_report(out, cfg, rows, meta)

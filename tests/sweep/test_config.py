@@ -120,3 +120,36 @@ def test_refusals_are_one_line_before_ray(in_tmp, args, says):
 def test_help_names_the_engine(in_tmp):
     rc, out, _ = _cli(["sweep", "--help"], in_tmp)
     assert rc == 0 and "--address" in out and "--cpus-per-trial" in out and "Ray" in out
+
+
+def test_trial_specs_device_and_ids(tmp_path):
+    from linkforge.sweep.pipeline import trial_specs
+
+    cfg = load_sweep_config(None, alpha="20,40")
+    cpu = trial_specs(cfg, plan(cfg))
+    assert [s["train"]["device"] for s in cpu] == ["cpu", "cpu"] and cpu[0]["train"]["backend"] == "mujoco"
+    assert cpu[0]["init_from"].endswith("examples/policies/bennett") and cpu[0]["threads"] == 1
+    gpu_cfg = load_sweep_config(None, alpha="20,40", gpus_per_trial=0.5, cpus_per_trial=2)
+    gpu = trial_specs(gpu_cfg, plan(gpu_cfg))
+    assert gpu[0]["train"]["device"] == "cuda" and gpu[0]["train"]["backend"] == "warp" and gpu[0]["threads"] == 2
+    # an id is the design and what decides its result: a new device is a new trial, the Ray sizing is not
+    assert cpu[0]["id"] != gpu[0]["id"] and cpu[0]["id"].startswith("bennett-alpha20-")
+    again = trial_specs(load_sweep_config(None, alpha="20,40", cpus=1, retries=0), plan(cfg))
+    assert [s["id"] for s in again] == [s["id"] for s in cpu]
+
+
+def test_progress_state_counts_and_eta():
+    import time
+
+    from linkforge.sweep.engine import _state
+
+    specs = [{"id": f"t{i}"} for i in range(5)]
+    now = time.time()
+    inflight = {"r1": ("t1", 1), "r2": ("t2", 2), "r3": ("t3", 1)}
+    snap = {"t1": {"attempt": 1, "since": now - 30, "iteration": 4, "end": 10, "node_id": "n"},
+            "t2": {"attempt": 1, "since": now - 50, "iteration": 9, "end": 10, "node_id": "n"}}  # an older attempt
+    st = _state(specs, inflight, snap, done=1, failed=1, walls=[100.0], n_slots=2)
+    assert (st["done"], st["failed"], st["running"], st["queued"]) == (1, 1, 1, 2)
+    # two queued trials of 100 s and one running for 30 s of its 100, two at a time
+    assert st["eta_s"] == pytest.approx((2 * 100 + 70) / 2, abs=1.0)
+    assert st["trials"] == {"t1": {"iteration": 4, "end": 10, "node_id": "n"}}
