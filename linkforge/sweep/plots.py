@@ -66,8 +66,12 @@ def _panel(ax, rows, axis, swept, col, family, commanded=None):
         y = [p[1] for p in pts]
         lo = [p[1] - p[2] if p[2] is not None else 0.0 for p in pts]
         hi = [p[3] - p[1] if p[3] is not None else 0.0 for p in pts]
-        ax.errorbar(x, y, yerr=[lo, hi], marker="o", ms=4, capsize=3, lw=1.2, color="#444444" if not label else None,
-                    label=f"{family}" + (f" ({label})" if label else ""))
+        line = ax.errorbar(x, y, yerr=[lo, hi], marker="o", ms=4, capsize=3, lw=1.2,
+                           color="#444444" if not label else None, label=f"{family}" + (f" ({label})" if label else ""))
+        fails = [(r[axis], _f(r.get(col))) for r in rs if r.get("walked") is False and _f(r.get(col)) is not None]
+        if fails:  # below the walking criterion: an open ring, the figure is of its last checkpoint
+            ax.plot([p[0] for p in fails], [p[1] for p in fails], "o", ms=10, mfc="none", color=line[0].get_color(),
+                    label="did not walk")
     for r in rows:
         if not r.get("paper") or _f(r.get(col)) is None or not isinstance(r.get(axis), (int, float)):
             continue

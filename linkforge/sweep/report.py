@@ -21,12 +21,16 @@ def _est(r: dict, col: str, fmt: str = "{:.2f}") -> str:
     return fmt.format(m) + (f" [{fmt.format(lo)}, {fmt.format(hi)}]" if lo is not None and hi is not None else "")
 
 
+def _name(r: dict) -> str:
+    return r["label"] + (" (did not walk)" if r.get("walked") is False else "")
+
+
 def _lowest(rows: list[dict], col: str) -> str:
     ok = sorted((r for r in rows if _f(r.get(col)) is not None), key=lambda r: r[col])
     if not ok:
         return "no design has a COT here (every robot fell, or none moved forward)"
     best = ok[0]
-    text = f"lowest COT {_est(best, col)} for **{best['label']}**"
+    text = f"lowest COT {_est(best, col)} for **{_name(best)}**"
     if len(ok) > 1:
         nxt = ok[1]
         bh, nl = _f(best.get(f"{col}_hi")), _f(nxt.get(f"{col}_lo"))
@@ -36,7 +40,7 @@ def _lowest(rows: list[dict], col: str) -> str:
             sep = "the intervals do not overlap: the lowest is resolved"
         else:
             sep = "the intervals overlap: the sweep does not separate them"
-        text += f"; next {_est(nxt, col)} for {nxt['label']} ({sep})"
+        text += f"; next {_est(nxt, col)} for {_name(nxt)} ({sep})"
     return text
 
 
@@ -64,7 +68,9 @@ def render(cfg: dict, rows: list[dict], meta: dict, plots: list[str]) -> str:
            if w["enabled"] else "No walking check: every design trains the full iterations."), "",
         f"Evaluation on flat ground: {e['robots']} robots per command for {e['seconds']:g} s, measured after "
         f"{e['warmup']:g} s; speed along the command and COT = E / (m g d) per robot, mean and 95% t interval "
-        "over the robots that did not fall.", "",
+        "over the robots that did not fall. The intervals are over the robots of one trained policy per design: "
+        "they do not hold the spread between training runs (seeds), which a second sweep with another "
+        "`train.seed` measures.", "",
         "## Results", "",
     ]
     head = ["design", "paper", "status", "iterations", "walks at"]

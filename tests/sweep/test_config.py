@@ -153,3 +153,14 @@ def test_progress_state_counts_and_eta():
     # two queued trials of 100 s and one running for 30 s of its 100, two at a time
     assert st["eta_s"] == pytest.approx((2 * 100 + 70) / 2, abs=1.0)
     assert st["trials"] == {"t1": {"iteration": 4, "end": 10, "node_id": "n"}}
+
+
+def test_the_documented_toml_is_the_defaults(tmp_path):
+    import tomllib
+
+    text = (ROOT / "docs" / "sweep.md").read_text()
+    block = text.split("## The sweep TOML", 1)[1].split("```toml\n", 1)[1].split("```", 1)[0]
+    assert tomllib.loads(block) == DEFAULTS
+    f = tmp_path / "documented.toml"
+    f.write_text(block)
+    assert load_sweep_config(f) == load_sweep_config(None)
