@@ -13,7 +13,7 @@ import click
 
 from linkforge.cli_types import Bounded, seed_type
 
-_LIST = "a list (10,20,30) or a range start:stop:step"
+_LIST = "a list or a range start:stop:step"
 
 
 def _eta(s) -> str:
@@ -30,9 +30,9 @@ def _eta(s) -> str:
               help="The sweep folder: results.csv, results.json, report.md, plots, trials/. Rerun to resume.")
 @click.option("--type", "type_", default=None, metavar="TYPES",
               help="The family's loop type, then the paper's presets to add as anchors: e.g. bennett,planar,spherical.")
-@click.option("--alpha", default=None, metavar="LIST", help=f"Twist alpha, degrees: {_LIST}.")
+@click.option("--alpha", default=None, metavar="LIST", help=f"Twist alpha, degrees: {_LIST} (10,20,30 or 10:60:10).")
 @click.option("--beta", default=None, metavar="LIST", help=f"Twist beta, degrees: {_LIST}.")
-@click.option("--a", default=None, metavar="LIST", help=f"Length a, metres: {_LIST}.")
+@click.option("--a", default=None, metavar="LIST", help=f"Length a, metres: {_LIST} (0.12,0.134 or 0.1:0.2:0.05).")
 @click.option("--b", default=None, metavar="LIST", help=f"Length b, metres: {_LIST}.")
 @click.option("--motor", default=None, metavar="LIST", help="Limb servos, comma-separated catalogue names.")
 @click.option("--envs", type=Bounded("envs", 1, 65536, integer=True), default=None,

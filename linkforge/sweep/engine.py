@@ -86,6 +86,7 @@ def connect(rcfg: dict) -> bool:
         return False
     quiet = {"log_to_driver": False, "logging_level": logging.WARNING}
     address = rcfg.get("address") or ""
+    handlers = _signal_handlers()
     try:
         if address:
             ray.init(address=address, **quiet)
@@ -95,7 +96,26 @@ def connect(rcfg: dict) -> bool:
     except (ConnectionError, TimeoutError, RuntimeError, ValueError) as exc:
         where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
         raise SweepError(f"cannot start or reach {where}: {' '.join(str(exc).split())[:300]}") from None
+    finally:
+        _restore(handlers)  # Ray's driver installs its own SIGTERM handler: the CLI's ends a sweep cleanly (143)
     return True
+
+
+def _signal_handlers() -> dict:
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    return {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
+
+
+def _restore(handlers: dict) -> None:
+    import signal
+
+    for sig, h in handlers.items():
+        if h is not None and signal.getsignal(sig) is not h:
+            signal.signal(sig, h)
 
 
 def slots(rcfg: dict) -> int:
@@ -180,9 +200,9 @@ def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=
             submit(s, 1)
         snap: dict = {}
         while inflight:
-            ready, _ = ray.wait(list(inflight), num_returns=len(inflight), timeout=1.0)
+            ready, _ = _unwrap(ray.wait, list(inflight), num_returns=len(inflight), timeout=1.0)
             try:
-                snap = ray.get(tracker.snapshot.remote(), timeout=10)
+                snap = _unwrap(ray.get, tracker.snapshot.remote(), timeout=10)
             except Exception:  # noqa: BLE001 - the progress line only; keep the last one
                 pass
             for ref in ready:
@@ -190,7 +210,7 @@ def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=
                 spec, started = by_id[tid], snap.get(tid, {})
                 node = started.get("node_id") if started.get("attempt") == attempt else None
                 try:
-                    rec = ray.get(ref)
+                    rec = _unwrap(ray.get, ref)
                 except ray.exceptions.RayError as exc:
                     one, retry, text = _failure(ray, exc)
                     if node is None:  # the start report may arrive after a quick failure: ask again
@@ -229,6 +249,18 @@ def run_trials(specs: list[dict], trial_dir, rcfg: dict, on_record, on_progress=
                 ray.cancel(ref, force=True)
             except Exception:  # noqa: BLE001 - best effort on the way out
                 pass
+        raise
+
+
+def _unwrap(fn, *args, **kw):
+    """Call a Ray API function; a Ctrl-C or the CLI's SIGTERM exception raised by a signal handler while Ray's
+    extension code ran comes back as a SystemError: raise the interruption itself."""
+    try:
+        return fn(*args, **kw)
+    except SystemError as exc:
+        inner = exc.__cause__ or exc.__context__
+        if isinstance(inner, BaseException) and not isinstance(inner, Exception):
+            raise inner from None
         raise
 
 

@@ -1,5 +1,6 @@
 """Sweeps on a local Ray with real builds, training and evaluation at tiny sizes: the issue's two-design command,
-resume, a failed row, the walking criterion stopping training, and a trial whose worker is killed mid-run."""
+resume (of finished trials, and of a sweep whose driver was terminated mid-trial), a failed row, the walking criterion
+stopping training, and a trial whose worker is killed mid-run."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ import csv
 import json
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 
@@ -164,3 +167,25 @@ def test_no_node_fits_a_trial_refused_before_anything_is_written(tmp_path):
     with pytest.raises(SweepError, match="no node of the Ray cluster fits one trial"):
         run_sweep(cfg, tmp_path / "gpu")
     assert not (tmp_path / "gpu").exists()
+
+
+@pytest.mark.slow
+def test_a_terminated_sweep_resumes(tmp_path):
+    # the driver is a CLI process of its own (its own Ray); the rerun joins this module's
+    cfg_file = tiny_config(tmp_path, iterations=12, every=4, target=2.0)
+    out = tmp_path / "s"
+    p = subprocess.Popen([sys.executable, "-m", "linkforge.cli", "sweep", "--config", str(cfg_file), "--out", str(out),
+                          "--cpus", "1", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 180
+    while time.time() < deadline and p.poll() is None and not list(out.glob("trials/*/run/checkpoints/model_4.pt")):
+        time.sleep(0.2)
+    assert p.poll() is None, p.communicate()
+    p.send_signal(signal.SIGTERM)
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 143, stderr
+    assert stderr.strip().splitlines()[-1] == "linkforge: terminated", stderr
+    (row,) = json.loads((out / "results.json").read_text())["rows"]
+    assert row["status"] == "pending"
+    res = run_sweep(load_sweep_config(cfg_file), out)
+    rec = json.loads((out / "trials" / res["rows"][0]["trial"] / "result.json").read_text())
+    assert rec["status"] == "ok" and rec["training"]["resumed_from"] >= 4 and rec["training"]["iterations"] == 12
