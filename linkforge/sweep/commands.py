@@ -89,8 +89,12 @@ def sweep(config_path, out, type_, alpha, beta, a, b, motor, envs, iterations, e
     console = Console(stderr=True)
     command = "linkforge sweep " + " ".join(shlex.quote(x) for x in sys.argv[2:]) if sys.argv[1:2] == ["sweep"] \
         else "linkforge sweep"
-    console.print(f"linkforge sweep: {len(points)} designs -> {out}")
-    state = {"last": 0.0}
+    state = {"last": 0.0, "said": False}
+
+    def header():  # once Ray is up and trials run: a refusal before that stays one line
+        if not state["said"]:
+            state["said"] = True
+            console.print(f"linkforge sweep: {len(points)} designs -> {out}")
 
     def line(st) -> str:
         return (f"{st['done']}/{st['total']} done, {st['running']} running, {st['failed']} failed, "
@@ -98,6 +102,7 @@ def sweep(config_path, out, type_, alpha, beta, a, b, motor, envs, iterations, e
 
     if quiet:
         def progress(st):
+            header()
             if time.time() - state["last"] > 60:
                 state["last"] = time.time()
                 console.print(line(st))
@@ -106,21 +111,28 @@ def sweep(config_path, out, type_, alpha, beta, a, b, motor, envs, iterations, e
     else:
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-        with Progress(TextColumn("sweep"), BarColumn(), TextColumn("{task.fields[line]}"), TimeElapsedColumn(),
-                      console=console) as bar:
-            task = bar.add_task("sweep", total=len(points), line="")
+        bar = {"obj": None, "task": None}
 
-            def progress(st):
-                now = st["trials"]
-                detail = "; ".join(f"{tid.rsplit('-', 1)[0]} it {v['iteration']}/{v['end'] or '?'}"
-                                   for tid, v in list(now.items())[:3])
-                bar.update(task, total=st["total"], completed=st["done"] + st["failed"],
-                           line=line(st) + (f" ({detail})" if detail else ""))
+        def progress(st):
+            header()
+            if bar["obj"] is None:
+                bar["obj"] = Progress(TextColumn("sweep"), BarColumn(), TextColumn("{task.fields[line]}"),
+                                      TimeElapsedColumn(), console=console)
+                bar["obj"].start()
+                bar["task"] = bar["obj"].add_task("sweep", total=st["total"], line="")
+            detail = "; ".join(f"{tid.rsplit('-', 1)[0]} it {v['iteration']}/{v['end'] or '?'}"
+                               for tid, v in list(st["trials"].items())[:3])
+            bar["obj"].update(bar["task"], total=st["total"], completed=st["done"] + st["failed"],
+                              line=line(st) + (f" ({detail})" if detail else ""))
 
-            result = run_sweep(cfg, out, points, progress=progress, on_event=bar.console.print, command_line=command)
-            bar.update(task, total=max(1, result["ran"]), completed=max(1, result["ran"]),
-                       line=f"{result['ran'] - result['failed']} done, {result['failed']} failed"
-                       + (f", {result['skipped']} finished earlier" if result["skipped"] else ""))
+        def event(text):
+            (bar["obj"].console if bar["obj"] is not None else console).print(text)
+
+        try:
+            result = run_sweep(cfg, out, points, progress=progress, on_event=event, command_line=command)
+        finally:
+            if bar["obj"] is not None:
+                bar["obj"].stop()
     click.echo(f"sweep: {result['trials']} designs, {result['ran']} run, {result['skipped']} skipped (finished "
                f"earlier), {result['failed']} failed, {result['wall_s']:.0f} s -> {out / 'results.csv'}")
     return 1 if result["failed"] else 0

@@ -86,6 +86,8 @@ def connect(rcfg: dict) -> bool:
         return False
     quiet = {"log_to_driver": False, "logging_level": logging.WARNING}
     address = rcfg.get("address") or ""
+    if address and address != "auto":
+        _probe(address)
     handlers = _signal_handlers()
     try:
         if address:
@@ -99,6 +101,18 @@ def connect(rcfg: dict) -> bool:
     finally:
         _restore(handlers)  # Ray's driver installs its own SIGTERM handler: the CLI's ends a sweep cleanly (143)
     return True
+
+
+def _probe(address: str) -> None:
+    """Refuse an address nothing listens on: Ray's own connection attempt waits for minutes."""
+    import socket
+
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    try:
+        socket.create_connection((host, int(port)), timeout=5.0).close()
+    except (OSError, ValueError) as exc:
+        raise SweepError(f"cannot reach the Ray cluster at {address!r}: {exc.strerror or exc} (is `ray start --head` "
+                         "running there, and is this its port?)") from None
 
 
 def _signal_handlers() -> dict:

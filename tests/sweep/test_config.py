@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import socket
 
 import pytest
 from click.testing import CliRunner
@@ -88,6 +89,7 @@ def _userdir(ws):
     (["--type", "bennett,lava"], "type = 'lava' is unknown"),
     (["--motor", "V8"], "motor = 'V8' is unknown"),
     (["--address", "lava"], "address = 'lava' is invalid"),
+    (["--address", "@freeport"], "cannot reach the Ray cluster"),
     (["--cpus-per-trial", "0"], "cpus-per-trial"),
     (["--robots", "0"], "robots"),
     (["--init-from", "@missing"], "does not exist"),
@@ -101,7 +103,10 @@ def test_refusals_are_one_line_before_ray(in_tmp, args, says):
     ws = in_tmp
     (ws / "a-file").write_text("mine")
     (ws / "t.toml").write_text("[grid\nx = ")
-    subs = {"@missing": str(ws / "nope"), "@toml": str(ws / "t.toml"), "@userdir": None, "@file": str(ws / "a-file")}
+    with socket.socket() as sk:  # a port nothing listens on
+        sk.bind(("127.0.0.1", 0))
+        free = f"127.0.0.1:{sk.getsockname()[1]}"
+    subs = {"@freeport": free, "@missing": str(ws / "nope"), "@toml": str(ws / "t.toml"), "@userdir": None, "@file": str(ws / "a-file")}
     argv = ["sweep", "--out", str(ws / "new"), "--envs", "4", "--iterations", "1"]
     for a in args:
         if a == "@userdir":
