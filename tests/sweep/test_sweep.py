@@ -74,7 +74,7 @@ def test_two_design_sweep_writes_one_row_per_design(two_designs):
     assert sorted(images) == ["cot_vs_alpha_deg.png", "speed_vs_alpha_deg.png"]
     for name in images:
         assert mpimg.imread(out / name).shape[0] > 100
-    assert "2 done, 0 failed" in err  # the progress line's last state
+    assert "2/2 done, 0 running, 0 failed" in err  # the progress line's last state
 
 
 @pytest.mark.slow
