@@ -84,6 +84,17 @@ def render(cfg: dict, rows: list[dict], meta: dict, plots: list[str]) -> str:
             falls = _f(r.get(f"{k}_falls"))
             cells += [_est(r, f"{k}_speed"), _est(r, f"{k}_cot"), "-" if falls is None else f"{100 * falls:.0f}%"]
         lines.append("| " + " | ".join(cells) + " |")
+    if cfg["traverse"]["enabled"]:
+        dirs = cfg["traverse"]["directions"]
+        lines += ["", "## Traverse course", "", "| design | " + " | ".join(
+            f"{d} completed | {d} COT | {d} speed (m/s)" for d in dirs) + " |", "|---|" + "---|---|---|" * len(dirs)]
+        for r in ok:
+            cells = [r["label"]]
+            for d in dirs:
+                c = _f(r.get(f"traverse_{d}_completion"))
+                cells += ["-" if c is None else f"{100 * c:.0f}%", _est(r, f"traverse_{d}_cot"),
+                          _est(r, f"traverse_{d}_speed")]
+            lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "## Lowest Cost-of-Transport per command", ""]
     for k in keys:
         lines.append(f"- {k.replace('_', ' at ')} m/s: {_lowest(ok, f'{k}_cot')}")

@@ -113,12 +113,20 @@ def test_the_walking_criterion_stops_training(tmp_path):
     assert r["walked"] is True and r["walked_at"] == 1 and r["iterations"] == 1
     run = tmp_path / "walks" / "trials" / r["trial"] / "run"
     assert sorted(p.name for p in (run / "checkpoints").glob("model_*.pt")) == ["model_1.pt"]
-    # 2 m/s is out of reach: checks every 2 iterations and at the last, the whole budget trained
-    cfg = load_sweep_config(tiny_config(tmp_path, iterations=3, every=2, target=2.0))
-    (r,) = run_sweep(cfg, tmp_path / "never")["rows"]
-    checks = json.loads((tmp_path / "never" / "trials" / r["trial"] / "walk.json").read_text())
+    # 2 m/s is out of reach: checks every 2 iterations and at the last, the whole budget trained; with the traverse
+    f = tiny_config(tmp_path, iterations=3, every=2, target=2.0)
+    f.write_text(f.read_text() + "[traverse]\nenabled = true\nrobots = 1\ntime_limit = 3.0\ndirections = ['forward']\n")
+    (r,) = run_sweep(load_sweep_config(f), tmp_path / "never")["rows"]
+    trial = tmp_path / "never" / "trials" / r["trial"]
+    checks = json.loads((trial / "walk.json").read_text())
     assert [c["iteration"] for c in checks] == [2, 3] and not any(c["walks"] for c in checks)
     assert r["walked"] is False and r["iterations"] == 3 and r["walk_speed"] == checks[-1]["forward_speed"]
+    # the course is 24 m: no robot finishes it in 3 s, and the row says so from the benchmark's own results
+    bench = json.loads((trial / "traverse" / "results.json").read_text())
+    assert bench["meta"]["robots"] == 1 and bench["runs"]["bennett/forward"]["summary"]["completed"] == 0
+    assert r["traverse_forward_completion"] == 0.0 and r["traverse_forward_cot"] is None
+    assert "traverse_forward_cot" in _rows(tmp_path / "never")[0]
+    assert "| bennett alpha=30 | 0% | - | - |" in (tmp_path / "never" / "report.md").read_text()
 
 
 @pytest.mark.slow
