@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LOCK := requirements.lock
-EXTRAS := train warp drake view dev
+EXTRAS := train warp drake view sweep dev
 # The lock pins torch's CPU build (requirements-overrides.txt); where it is not on disk, pip takes it from PyTorch's index.
 TORCH_WHEELS := /opt/wheels
 TORCH_INDEX := $(if $(wildcard $(TORCH_WHEELS)/torch-*+cpu-*.whl),--find-links $(TORCH_WHEELS),--extra-index-url https://download.pytorch.org/whl/cpu)
