@@ -54,7 +54,8 @@ PRESETS: dict = {
             "limb": {},  # per-limb overrides, e.g. {"planar": {"rewards": {...}}}
         },
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
-                     "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN},
+                     "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN,
+                     "heldout_seeds": [1, 2]},
         "wheel": {"enabled": False, "terrain": "rough", "iterations": 300, "robots": 10, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -74,7 +75,8 @@ PRESETS: dict = {
             "limb": {},
         },
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
-                     "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN},
+                     "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN,
+                     "heldout_seeds": [1, 2]},
         "wheel": {"enabled": True, "terrain": "rough", "iterations": 1500, "robots": 30, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -160,6 +162,11 @@ def _validate(cfg: dict) -> None:
     cs = cfg["traverse"].get("course_seed", COURSE_SEED)
     if not (isinstance(cs, int) and cs >= 0):
         raise BenchError(f"traverse course_seed = {cs!r} is invalid: it must be an integer >= 0")
+    hs = cfg["traverse"].get("heldout_seeds", [])
+    if not (isinstance(hs, list) and all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in hs)
+            and len(set(hs)) == len(hs) and cs not in hs):
+        raise BenchError(f"traverse heldout_seeds = {hs!r} is invalid: it must list distinct integers >= 0 "
+                         f"other than the course seed {cs!r}")
     hg = cfg["traverse"].get("heading_gain", HEADING_GAIN)
     if not (isinstance(hg, (int, float)) and not isinstance(hg, bool) and 0 < hg <= 20):
         raise BenchError(f"traverse heading_gain = {hg!r} is invalid: it must lie in (0, 20] /s")
@@ -242,8 +249,15 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
     return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run)
 
 
-def _traverse_stage(root: Path, cfg: dict) -> Stage:
-    tv = cfg["traverse"]
+def _traverse_stage(root: Path, cfg: dict, course_seed: int | None = None) -> Stage:
+    """The traverse benchmark of the trained policies on the study's course (course_seed None), or on
+    the same course with another rough surface (a held-out seed: `traverse_seed<N>/`)."""
+    tv = dict(cfg["traverse"])
+    held_out = course_seed is not None
+    if held_out:
+        tv["course_seed"] = int(course_seed)
+    tv.pop("heldout_seeds", None)  # the seed list is not an input of one benchmark
+    folder = f"traverse_seed{course_seed}" if held_out else "traverse"
     iters = int(cfg["train"]["iterations"])
     pols = {limb: f"train/{limb}/checkpoints/model_{iters}.pt" for limb in cfg["limbs"]}
 
@@ -258,14 +272,14 @@ def _traverse_stage(root: Path, cfg: dict) -> Stage:
 
         run_traverse(limbs=list(cfg["limbs"]), policies={k: root / v for k, v in pols.items()},
                      robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
-                     out=root / "traverse", time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
+                     out=root / folder, time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
                      stall_time=float(tv.get("stall_time", 20.0)), course_seed=int(tv.get("course_seed", COURSE_SEED)),
                      heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
                      force=True,
                      command_line=cfg.get("_command_line", "linkforge study"),
                      cache_dir=root / "cache")
 
-    return Stage("traverse", inputs, ["traverse/results.json", "traverse/report.md"], run)
+    return Stage(folder.replace("_", "/"), inputs, [f"{folder}/results.json", f"{folder}/report.md"], run)
 
 
 def _wheel_stages(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
@@ -289,7 +303,8 @@ def _wheel_stages(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage
 
 
 def _report_stage(root: Path, cfg: dict) -> Stage:
-    parts = ["traverse/report.md"] + (["wheel/report.md"] if cfg["wheel"]["enabled"] else [])
+    parts = (["traverse/report.md"] + [f"traverse_seed{int(n)}/results.json" for n in cfg["traverse"].get("heldout_seeds", [])]
+             + (["wheel/report.md"] if cfg["wheel"]["enabled"] else []))
 
     def inputs():
         return {"parts": hash_outputs(root, parts), "cfg": {k: v for k, v in cfg.items() if not k.startswith("_")}}
@@ -307,6 +322,7 @@ def stages_for(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
         st.append(_build_stage(root, limb))
         st.append(_train_stage(root, cfg, limb, cfg["train"], say, fresh))
     st.append(_traverse_stage(root, cfg))
+    st += [_traverse_stage(root, cfg, int(n)) for n in cfg["traverse"].get("heldout_seeds", [])]
     if cfg["wheel"]["enabled"]:
         st += _wheel_stages(root, cfg, say, fresh)
     st.append(_report_stage(root, cfg))
@@ -348,6 +364,41 @@ def _training_table(root: Path, cfg: dict) -> list[str]:
     return lines
 
 
+# Issue 11's robustness bound: completion on a held-out course seed within this of the study's course.
+HELDOUT_BOUND_PP = 10.0
+
+
+def _heldout_table(root: Path, cfg: dict) -> list[str]:
+    """Completion on the study's course next to the same course with other rough surfaces."""
+    seeds = [int(n) for n in cfg["traverse"].get("heldout_seeds", [])]
+    docs = {}
+    for n in seeds:
+        try:
+            docs[n] = json.loads((root / f"traverse_seed{n}" / "results.json").read_text())
+        except (OSError, ValueError):
+            continue
+    try:
+        base = json.loads((root / "traverse" / "results.json").read_text())
+    except (OSError, ValueError):
+        return []
+    if not docs:
+        return []
+    c0 = base["course"]["seed"]
+    lines = ["## Held-out course seeds", "",
+             f"The same policies on the same course with other rough surfaces (`linkforge bench traverse --course-seed N`; "
+             f"the study's course has seed {c0}): completed robots per run, and the largest difference from the study's "
+             f"course in percentage points (bound: {HELDOUT_BOUND_PP:g}).", "",
+             "| limb | direction | course seed " + " | course seed ".join(str(x) for x in [c0, *docs]) + " | max difference (pp) | within |",
+             "|---|---|" + "---|" * (len(docs) + 3)]
+    for key, run in base["runs"].items():
+        n = run["summary"]["robots"]
+        c = [run["summary"]["completed"]] + [d["runs"][key]["summary"]["completed"] for d in docs.values() if key in d["runs"]]
+        diff = max(abs(x - c[0]) for x in c[1:]) * 100.0 / n if len(c) > 1 else float("nan")
+        lines.append(f"| {run['limb']} | {run['direction']} | " + " | ".join(f"{x}/{n}" for x in c)
+                     + f" | {diff:.0f} | {'yes' if diff <= HELDOUT_BOUND_PP else 'no'} |")
+    return lines + [""]
+
+
 def render_study(root: Path, cfg: dict) -> str:
     """The study's report: how it was run, then the traverse (and wheel) reports, links fixed up."""
     import re
@@ -369,6 +420,7 @@ def render_study(root: Path, cfg: dict) -> str:
         lines.append(f"| {k} | {v:.0f} |")
     lines.append("")
     lines += _training_table(root, cfg)
+    lines += _heldout_table(root, cfg)
     for part in ("traverse", "wheel"):
         f = root / part / "report.md"
         if part == "wheel" and not cfg["wheel"]["enabled"]:

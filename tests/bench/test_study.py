@@ -14,6 +14,7 @@ TINY = """
 [traverse]
 directions = ["forward"]
 time_limit = 1.0
+heldout_seeds = [1]
 """
 
 
@@ -35,7 +36,10 @@ def test_study_runs_skips_and_resumes(tmp_path):
         return c
 
     s = _status(run_study(cfg(), out))
-    assert s == {"build/bennett": "ran", "train/bennett": "ran", "traverse": "ran", "report": "ran"}
+    assert s == {"build/bennett": "ran", "train/bennett": "ran", "traverse": "ran", "traverse/seed1": "ran", "report": "ran"}
+    held = json.loads((out / "traverse_seed1/results.json").read_text())
+    assert held["course"]["seed"] == 1 and held["course"]["heights_sha256"] != json.loads(
+        (out / "traverse/results.json").read_text())["course"]["heights_sha256"]
     assert (out / "build/bennett/mjcf/robot.xml").exists()
     assert (out / "train/bennett/checkpoints/model_1.pt").exists()
     # the CPU preset fine-tunes the shipped flat-terrain policy instead of starting from scratch
@@ -43,6 +47,7 @@ def test_study_runs_skips_and_resumes(tmp_path):
     assert run_cfg["env"]["init_from"].endswith("examples/policies/bennett")
     report = (out / "report.md").read_text()
     assert "## Traverse benchmark" in report and "(traverse/trajectories.png)" in report
+    assert "## Held-out course seeds" in report and "| bennett | forward |" in report.split("## Held-out")[1]
     status = json.loads((out / "train/bennett/status.json").read_text())
     row = next(line for line in report.splitlines() if line.startswith("| bennett | 1 | 4 |"))  # the training table
     assert f"{status['wall_s']:.0f}" in row
@@ -51,7 +56,8 @@ def test_study_runs_skips_and_resumes(tmp_path):
 
     # a benchmark setting changes: only the benchmark and the report rerun
     s = _status(run_study(cfg(robots=3), out))
-    assert s == {"build/bennett": "skipped", "train/bennett": "skipped", "traverse": "ran", "report": "ran"}
+    assert s == {"build/bennett": "skipped", "train/bennett": "skipped", "traverse": "ran", "traverse/seed1": "ran",
+                 "report": "ran"}
     assert len(json.loads((out / "traverse/results.json").read_text())["runs"]["bennett/forward"]["robots"]) == 3
 
     # interrupted after training wrote its checkpoint but before its stamp: it resumes (nothing left
@@ -59,7 +65,7 @@ def test_study_runs_skips_and_resumes(tmp_path):
     ck = (out / "train/bennett/checkpoints/model_1.pt").read_bytes()
     stamp_path(out, "train/bennett").unlink()
     s = _status(run_study(cfg(robots=3), out))
-    assert s["train/bennett"] == "ran" and s["traverse"] == "skipped"
+    assert s["train/bennett"] == "ran" and s["traverse"] == s["traverse/seed1"] == "skipped"
     assert (out / "train/bennett/checkpoints/model_1.pt").read_bytes() == ck
 
     # a deleted output reruns its stage
@@ -68,7 +74,8 @@ def test_study_runs_skips_and_resumes(tmp_path):
 
     # the training budget changes: training starts over, everything downstream reruns
     s = _status(run_study(cfg(robots=3, iterations=2), out))
-    assert s == {"build/bennett": "skipped", "train/bennett": "ran", "traverse": "ran", "report": "ran"}
+    assert s == {"build/bennett": "skipped", "train/bennett": "ran", "traverse": "ran", "traverse/seed1": "ran",
+                 "report": "ran"}
     assert sorted(p.name for p in (out / "train/bennett/checkpoints").iterdir()) == ["model_2.pt"]
 
 
@@ -98,6 +105,7 @@ def test_config_refusals(tmp_path):
     assert load_study_config(device="cuda")["train"]["backend"] == "warp"
     for key, toml in (("train terrain", "[train]\nterrain = \"traverse\"\n"), ("train terrain", "[train]\nterrain = \"course\"\n"),
                       ("wheel terrain", "[wheel]\nterrain = \"wheel-tile\"\n"), ("course_seed", "[traverse]\ncourse_seed = -2\n"),
+                      ("heldout_seeds", "[traverse]\nheldout_seeds = [0]\n"), ("heldout_seeds", "[traverse]\nheldout_seeds = [1, 1]\n"),
                       ("heading_gain", "[traverse]\nheading_gain = 0\n"), ("heading_gain", "[traverse]\nheading_gain = true\n")):
         bad.write_text(toml)
         with pytest.raises(BenchError, match=key):
@@ -134,8 +142,8 @@ def test_gpu_preset_runs_end_to_end_on_a_cpu(tmp_path, bench_cache):
                        env={**os.environ, "LINKFORGE_CACHE": str(bench_cache)})
     assert p.returncode == 0, p.stderr[-3000:]
     ran = dict(line.split(": ", 1) for line in p.stdout.splitlines() if ": ran" in line)
-    assert set(ran) == {"build/bennett", "train/bennett", "traverse", "build/bennett-wheel", "train/bennett-wheel",
-                        "wheel", "report"}, p.stdout
+    assert set(ran) == {"build/bennett", "train/bennett", "traverse", "traverse/seed1", "traverse/seed2",
+                        "build/bennett-wheel", "train/bennett-wheel", "wheel", "report"}, p.stdout
     study = json.loads((out / "study.json").read_text())
     assert study["preset"] == "gpu" and study["train"]["backend"] == "mujoco" and study["train"]["device"] == "cpu"
     for limb in ("bennett", "bennett-wheel"):
