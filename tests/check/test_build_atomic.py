@@ -9,7 +9,8 @@ import time
 
 import pytest
 
-ARGS = ["--type", "bennett", "--formats", "mjcf,open-chain"]
+# mjcf first, then the slower formats: the kill at "writing mjcf" lands while the build still writes
+ARGS = ["--type", "bennett", "--formats", "mjcf,open-chain,stl"]
 
 
 def _cmd(out, *extra):
