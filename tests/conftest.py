@@ -17,3 +17,11 @@ if "LINKFORGE_CACHE" not in os.environ:
     atexit.register(shutil.rmtree, _cache, ignore_errors=True)
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def sigint_default() -> None:
+    """Popen preexec_fn for tests that Ctrl-C a child: a job started in the background (`make test &`) ignores
+    SIGINT, and an ignored SIGINT is inherited, so the child would never see the test's Ctrl-C."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

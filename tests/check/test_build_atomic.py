@@ -9,6 +9,8 @@ import time
 
 import pytest
 
+from tests.conftest import sigint_default
+
 # mjcf first, then the slower formats: the kill at "writing mjcf" lands while the build still writes
 ARGS = ["--type", "bennett", "--formats", "mjcf,open-chain,stl"]
 
@@ -26,7 +28,8 @@ def test_killed_midway_leaves_no_directory(tmp_path, sig):
     out = tmp_path / "robot"
     killed = False
     for _ in range(3):  # the build may win the race; try again
-        proc = subprocess.Popen(_cmd(out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(_cmd(out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                preexec_fn=sigint_default)
         for line in proc.stdout:  # progress lines go to stdout, so a refusal stays one stderr line
             if "writing" in line:  # inside the temporary directory now
                 proc.send_signal(sig)

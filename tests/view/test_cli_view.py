@@ -54,8 +54,10 @@ def test_busy_port_is_refused():
 
 def test_serves_until_ctrl_c():
     port = free_port()
+    from tests.conftest import sigint_default
+
     proc = subprocess.Popen([sys.executable, "-m", "linkforge.cli", "view", "--port", str(port)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=sigint_default)
     try:
         first = proc.stdout.readline()
         assert first.startswith("linkforge view (design): http://127.0.0.1:") and first.strip().endswith(str(port))
