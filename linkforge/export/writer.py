@@ -30,7 +30,8 @@ class OutputPathError(LinkforgeError):
     """An output path cannot be written (a file, an unwritable parent, a name too long)."""
 
 
-def _doc(path: Path):
+def read_json_or_none(path: Path):
+    """A JSON file's document, or None when it is missing or not JSON (for recognising linkforge's folders)."""
     try:
         return json.loads(path.read_text())
     except (OSError, ValueError):
@@ -38,27 +39,27 @@ def _doc(path: Path):
 
 
 def _is_build(d: Path) -> bool:
-    doc = _doc(d / "manifest.json")
+    doc = read_json_or_none(d / "manifest.json")
     return isinstance(doc, dict) and "linkforge_version" in doc and "files" in doc
 
 
 def _is_run(d: Path) -> bool:
-    doc = _doc(d / "config.json")
+    doc = read_json_or_none(d / "config.json")
     return isinstance(doc, dict) and isinstance(doc.get("env"), dict) and isinstance(doc.get("train"), dict)
 
 
 def _is_bench(d: Path) -> bool:
-    doc = _doc(d / "results.json")
+    doc = read_json_or_none(d / "results.json")
     return isinstance(doc, dict) and isinstance(doc.get("meta"), dict) and "linkforge_version" in doc["meta"]
 
 
 def _is_study(d: Path) -> bool:
-    doc = _doc(d / "study.json")
+    doc = read_json_or_none(d / "study.json")
     return isinstance(doc, dict) and "limbs" in doc and "train" in doc
 
 
 def _is_export(d: Path) -> bool:
-    doc = _doc(d / "policy.json")
+    doc = read_json_or_none(d / "policy.json")
     return isinstance(doc, dict) and "checkpoint" in doc and "num_actions" in doc
 
 

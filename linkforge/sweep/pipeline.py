@@ -17,6 +17,7 @@ import platform
 import time
 from pathlib import Path
 
+from linkforge.export.writer import read_json_or_none
 from linkforge.sweep.errors import SweepError
 
 log = logging.getLogger(__name__)
@@ -24,15 +25,8 @@ MANIFEST = "sweep.json"
 KIND = "linkforge sweep"
 
 
-def _doc(path: Path):
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
-
-
 def is_sweep(folder: Path) -> bool:
-    doc = _doc(Path(folder) / MANIFEST)
+    doc = read_json_or_none(Path(folder) / MANIFEST)
     return isinstance(doc, dict) and doc.get("kind") == KIND
 
 
@@ -89,7 +83,7 @@ def trial_specs(cfg: dict, points: list) -> list[dict]:
 def read_records(out: Path, specs: list[dict]) -> dict:
     recs = {}
     for s in specs:
-        doc = _doc(out / "trials" / s["id"] / "result.json")
+        doc = read_json_or_none(out / "trials" / s["id"] / "result.json")
         if isinstance(doc, dict) and doc.get("id") == s["id"] and doc.get("status") in ("ok", "failed"):
             recs[s["id"]] = doc
     return recs
