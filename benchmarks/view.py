@@ -9,6 +9,13 @@
    the paused page's rate shows that frames are drawn on demand, not in a free-running loop.
 
 Prints medians (and the spread). Run: `.venv/bin/python benchmarks/view.py [--trials 15] [--seconds 10]`.
+
+Two variants say what this machine allows, not what users get:
+  --dpr X   the page renders at X device pixels per CSS pixel (viser's own `?fixedDpr=X` URL
+            parameter: a user without a GPU can open the page that way);
+  --bound   every part drawn as its 12-triangle bounding box and WebGL antialiasing off (set by
+            the benchmark's page script; the viser client cannot be told): no simplification of the
+            display can do better than this on software WebGL, so it bounds the figures above.
 """
 
 from __future__ import annotations
@@ -57,9 +64,12 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+URL_QUERY = ""  # "?fixedDpr=X" with --dpr
+
+
 def slider_latency(new_page, session, label: str, values: tuple[float, float], trials: int) -> list[float]:
     page = new_page()
-    page.open(session.url)
+    page.open(session.url + URL_QUERY)
     page.page.wait_for_timeout(2000)  # first meshes compiled and drawn
     page.page.evaluate(LATENCY_JS)
     box = page.control(label).locator("input.mantine-NumberInput-input")
@@ -79,7 +89,7 @@ def replay_fps(new_page, session, seconds: float) -> tuple[list[float], list[flo
     """Per 1 s window: frames the page drew (WebGL frames to the screen) and frames the server
     streamed; and the page's idle frame rate (paused replay: viser redraws on demand only)."""
     page = new_page()
-    page.open(session.url)
+    page.open(session.url + URL_QUERY)
     page.page.wait_for_timeout(2000)
     v = session.view
     drawn, streamed = [], []
@@ -98,6 +108,22 @@ def replay_fps(new_page, session, seconds: float) -> tuple[list[float], list[flo
     return drawn, streamed, idle
 
 
+def _bound() -> None:
+    """The --bound variant: 12-triangle boxes for every part, and WebGL contexts without antialiasing."""
+    from linkforge.view import browser, mjscene
+
+    mesh_of = mjscene._mesh_of
+
+    def box_of(m, g):
+        mesh = mesh_of(m, g)
+        return None if mesh is None else mesh.bounding_box
+
+    mjscene._mesh_of = box_of
+    old = "{preserveDrawingBuffer: true}"
+    assert old in browser.PRESERVE_BUFFER, "the page script changed: update --bound"
+    browser.PRESERVE_BUFFER = browser.PRESERVE_BUFFER.replace(old, "{preserveDrawingBuffer: true, antialias: false}")
+
+
 def _summary(xs: list[float], unit: str) -> str:
     if not xs:
         return "no samples"
@@ -110,8 +136,15 @@ def main(argv=None) -> int:
     ap.add_argument("--trials", type=int, default=15)
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--width", type=int, default=1280, help="browser viewport width (height = 5/8 of it)")
+    ap.add_argument("--dpr", type=float, default=None, help="render at this device pixel ratio (?fixedDpr=X)")
+    ap.add_argument("--bound", action="store_true", help="parts as bounding boxes, antialiasing off (a bound)")
     args = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
+    global URL_QUERY
+    if args.dpr is not None:
+        URL_QUERY = f"?fixedDpr={args.dpr:g}"
+    if args.bound:
+        _bound()
     from linkforge.build import build
     from linkforge.design import design
     from linkforge.view.browser import browser
@@ -119,7 +152,9 @@ def main(argv=None) -> int:
     from linkforge.view.source import resolve
 
     print(f"linkforge view benchmark: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}, chromium "
-          f"headless (software WebGL), viewport {args.width} x {args.width * 5 // 8}")
+          f"headless (software WebGL), viewport {args.width} x {args.width * 5 // 8}"
+          + (f", fixedDpr {args.dpr:g}" if args.dpr is not None else "")
+          + (", BOUND: parts as boxes, no antialiasing" if args.bound else ""))
     with tempfile.TemporaryDirectory() as tmp, browser(args.width, args.width * 5 // 8) as new_page:
         out = Path(tmp) / "robot"
         build(design(), out, formats="mjcf")

@@ -3,7 +3,10 @@ time, streamed to the page, with the velocity command as sliders and live plots 
 speed and the motors' mechanical power.
 
 The simulation runs on its own thread paced to the wall clock; a frame (every body's pose) is
-sent at most FPS times a second, and the plots are refreshed PLOT_HZ times a second.
+sent FPS times a second on average, and the plots are refreshed PLOT_HZ times a second. Frames can
+only leave between policy steps (50 a second at dt 20 ms), so they are paced by a credit of FPS
+per wall second, spent one per frame: at 50 steps a second that sends 3 frames in every 5 steps
+(30 a second; waiting a full 1 / FPS after each frame sent one every other step, 25 a second).
 """
 
 from __future__ import annotations
@@ -30,6 +33,26 @@ GROUND_STEP = 0.1  # m
 FOLLOW_BELOW = 0.1  # m, a following camera looks this far below the base
 FOLLOW_OFFSET = (0.75, -0.75, 0.25)  # m, from where it looks until the client reports its own camera
 SPEED_MEAN = 10  # policy steps in the plotted speed's moving mean
+
+
+class FramePacer:
+    """Frames at `fps` on average from a loop that ticks at its own rate (see the module docstring)."""
+
+    def __init__(self, fps: float, now: float):
+        self.fps = float(fps)
+        self.restart(now)
+
+    def restart(self, now: float) -> None:
+        self.last, self.credit = now, 1.0  # the first tick sends a frame
+
+    def due(self, now: float) -> bool:
+        """Whether the tick at wall time `now` sends a frame."""
+        self.credit = min(self.credit + (now - self.last) * self.fps, 2.0)  # no burst after a stall
+        self.last = now
+        if self.credit >= 1.0:
+            self.credit -= 1.0
+            return True
+        return False
 
 
 class ReplayView:
@@ -176,12 +199,14 @@ class ReplayView:
     def _loop(self) -> None:
         wall0 = time.perf_counter()
         sim0 = self.sim_time
-        last_frame = last_plot = last_rate = wall0
+        last_plot = last_rate = wall0
+        pacer = FramePacer(FPS, wall0)
         frames0, sim_rate0 = self.frames, self.sim_time
         while not self._stop.is_set():
             if self._paused:
                 time.sleep(0.05)
                 wall0, sim0 = time.perf_counter(), self.sim_time
+                pacer.restart(wall0)
                 continue
             try:
                 self.step()
@@ -198,9 +223,8 @@ class ReplayView:
             elif ahead < -0.25:  # fell behind (a slow machine): drop the debt instead of racing
                 wall0, sim0 = now, self.sim_time
             now = time.perf_counter()
-            if now - last_frame >= 1.0 / FPS - 1e-3:
+            if pacer.due(now):
                 self._push_frame()
-                last_frame = now
                 if self.follow.value:
                     self._follow(self.base_position())
             if now - last_plot >= 1.0 / PLOT_HZ:
