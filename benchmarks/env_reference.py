@@ -10,7 +10,11 @@ acting (its 48 proprioceptive observations), and the part of it spent outside th
 
 The reference's `linkforge/` package is taken from git (`git archive REF linkforge`) into a temporary
 folder and put first on PYTHONPATH; default REF 3eede9f, main just before the declared-terms refactor.
-With an env/raw ratio near 80%, "within 2 points" is an env cost at most ~2.5% above the reference's.
+The backend (linkforge/rl/backends/) is the same code at both commits and steps the same robot.xml, so
+a difference in the time inside it is the machine's noise (whole steps move by +-5% between rounds
+here); the env's own code is the time outside it. The verdict: that outside time's change as a share
+of the reference's whole step, which is at most how many points it moves the env/raw ratio (the
+ratio is below 1); bound 2 points.
 The reference predates the heightfield contact fix (issue 11: native CCD off on heightfields), so
 today's env runs with native CCD on rough here (`linkforge.rl.scene.HFIELD_DISABLE = 0`): the same
 physics as the reference's, hence the same walk, falls and resets, and only the code differs.
@@ -35,7 +39,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 POLICY = ROOT / "examples" / "policies" / "bennett" / "policy.pt"
 OBS = 48
-BOUND = 1.025  # ~2 ratio points at an env/raw ratio of 80%
+BOUND_POINTS = 2.0  # issue 12: the env/raw ratio within 2 points
 
 
 def child(terrain: str, seconds: float, envs: int) -> dict:
@@ -108,7 +112,7 @@ def main(argv=None) -> int:
         print(f"env.step CPU per step, {args.envs} robots, 1 thread, shipped Bennett policy; today vs {args.ref}, "
               f"{args.rounds} alternating rounds of {args.seconds:g} s (medians)")
         print(f"{'terrain':<7} {'ref step us':>12} {'today step us':>14} {'today/ref':>10} "
-              f"{'ref outside us':>15} {'today outside us':>17} {'today/ref':>10}")
+              f"{'ref outside us':>15} {'today outside us':>17} {'points':>7}")
         verdict = []
         for terrain in args.terrains.split(","):
             runs = {"ref": [], "today": []}
@@ -119,13 +123,14 @@ def main(argv=None) -> int:
             med = {k: {f: statistics.median(r[f] for r in v) for f in ("step_us", "outside_us")}
                    for k, v in runs.items()}
             step = med["today"]["step_us"] / med["ref"]["step_us"]
-            outside = med["today"]["outside_us"] / med["ref"]["outside_us"]
+            points = 100 * (med["today"]["outside_us"] - med["ref"]["outside_us"]) / med["ref"]["step_us"]
             print(f"{terrain:<7} {med['ref']['step_us']:>12.0f} {med['today']['step_us']:>14.0f} {step:>10.3f} "
-                  f"{med['ref']['outside_us']:>15.0f} {med['today']['outside_us']:>17.0f} {outside:>10.3f}")
-            verdict.append((terrain, step))
-        ok = all(r <= BOUND for _, r in verdict)
-        print("env vs " + args.ref + ": " + ", ".join(f"{t} {r:.3f}x cost" for t, r in verdict)
-              + f" ({'within' if ok else 'outside'} the {BOUND:.3f}x bound: ~2 points of the env/raw ratio)")
+                  f"{med['ref']['outside_us']:>15.0f} {med['today']['outside_us']:>17.0f} {points:>+7.2f}")
+            verdict.append((terrain, points))
+        ok = all(p <= BOUND_POINTS for _, p in verdict)
+        print("env vs " + args.ref + ": the env's own code moves the env/raw ratio by at most "
+              + ", ".join(f"{t} {p:+.2f}" for t, p in verdict)
+              + f" points ({'within' if ok else 'outside'} the bound of {BOUND_POINTS:g})")
     return 0
 
 
