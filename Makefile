@@ -55,11 +55,13 @@ demo: install  ## build the paper's Bennett robot (alpha 30 deg) into build/
 test: install  ## run the whole test suite
 	$(BIN)/python -m pytest -q -n auto
 
-# Regenerate the lock from pyproject's ranges (newest versions they allow), hashes included. Then `make install`
-# and `make test`, and commit the lock with the change that needed it.
-lock: | $(BIN)/python  ## re-resolve requirements.lock from pyproject.toml's ranges (uv pip compile)
+# Regenerate the lock from pyproject's ranges, hashes included. uv keeps every pin of the committed lock that the ranges
+# still allow (a new dependency adds its own pins and moves nothing else); `make lock UPGRADE=1` takes the newest
+# versions the ranges allow instead. Then `make install` and `make test`, and commit the lock with the change.
+UPGRADE ?=
+lock: | $(BIN)/python  ## re-resolve requirements.lock from pyproject.toml (UPGRADE=1: newest versions in range)
 	test -x $(BIN)/uv || $(BIN)/pip install -q "uv>=0.9,<1"
-	$(BIN)/uv pip compile pyproject.toml $(addprefix --extra ,$(EXTRAS)) --upgrade --generate-hashes \
+	$(BIN)/uv pip compile pyproject.toml $(addprefix --extra ,$(EXTRAS)) $(if $(UPGRADE),--upgrade) --generate-hashes \
 	  --python-version 3.11 --python-platform x86_64-manylinux_2_36 --override requirements-overrides.txt \
 	  $(TORCH_INDEX) --custom-compile-command "make lock" --output-file $(LOCK)
 
