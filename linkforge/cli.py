@@ -21,7 +21,7 @@ from linkforge.cli_design import Number as _Number
 from linkforge.cli_design import design_options as _design_options
 from linkforge.cli_design import make_design as _make_design
 from linkforge.cli_design import variant_options
-from linkforge.errors import LinkforgeError
+from linkforge.errors import LinkforgeError, reraise_interruption
 
 LAZY_COMMANDS = {
     "check": "linkforge.check.commands:check",
@@ -64,6 +64,7 @@ class LinkforgeGroup(click.Group):
             try:
                 return getattr(importlib.import_module(mod), attr)
             except ImportError as exc:
+                reraise_interruption(exc)  # a Ctrl-C or SIGTERM during the import, not a missing package
                 return _unavailable(name, exc)
         return super().get_command(ctx, name)
 
@@ -72,7 +73,11 @@ class LinkforgeGroup(click.Group):
         debug = _debug_requested(args)
         previous = _install_sigterm()
         try:
-            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+            try:
+                rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+            except Exception as exc:  # an interruption that extension code reported as its own error
+                reraise_interruption(exc)
+                raise
         except click.exceptions.Exit as exc:
             sys.exit(exc.exit_code)
         except (click.exceptions.Abort, KeyboardInterrupt):

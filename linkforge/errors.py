@@ -29,3 +29,27 @@ def require(module: str, install: str):
         return importlib.import_module(module)
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise MissingDependencyError(f"{module} is not installed: run `{install}`") from exc
+
+
+def interruption_in(exc: BaseException) -> BaseException | None:
+    """The Ctrl-C or SIGTERM exception hidden in `exc`'s chain (its causes and contexts), or None.
+
+    A signal handler's exception (KeyboardInterrupt, the CLI's Terminated: BaseExceptions that are not
+    Exceptions) raised while extension code runs comes back as that code's own error: an ImportError
+    "initialization failed" from a module being imported, a SystemError from Ray, an error that wraps
+    either (`require`'s MissingDependencyError). The chain still holds the interruption.
+    """
+    seen, e = set(), exc
+    while e is not None and id(e) not in seen:
+        seen.add(id(e))
+        if not isinstance(e, Exception):
+            return e
+        e = e.__cause__ or e.__context__
+    return None
+
+
+def reraise_interruption(exc: BaseException) -> None:
+    """Raise the interruption hidden in `exc` (see `interruption_in`) as itself; return if there is none."""
+    inner = interruption_in(exc)
+    if inner is not None:
+        raise inner from None

@@ -234,6 +234,43 @@ def test_internal_errors_are_one_line_with_a_debug_hint(monkeypatch):
     assert res.exit_code == 1 and isinstance(res.exception, ZeroDivisionError)
 
 
+def _hidden(interruption: BaseException) -> Exception:
+    """What extension code reports when a signal handler raises during it: its own error, the
+    interruption as its context (an ImportError 'initialization failed' from a module's init), possibly
+    wrapped again (require's MissingDependencyError)."""
+    from linkforge.errors import MissingDependencyError
+
+    try:
+        try:
+            raise interruption
+        except BaseException:
+            raise ImportError("initialization failed")  # noqa: B904 - as C code does, context only
+    except ImportError as exc:
+        try:
+            raise MissingDependencyError("viser is not installed: run `pip install viser`") from exc
+        except MissingDependencyError as wrapped:
+            return wrapped
+
+
+@pytest.mark.parametrize("make,code,line", [
+    (lambda: __import__("linkforge.cli", fromlist=["Terminated"]).Terminated(), 143, "linkforge: terminated"),
+    (KeyboardInterrupt, 130, "linkforge: aborted"),
+])
+def test_an_interruption_hidden_in_another_error_ends_as_itself(monkeypatch, make, code, line):
+    """SIGTERM or Ctrl-C during an import in extension code (seen in a fresh clone: SIGTERM while `bench
+    traverse` imported a module gave 'internal error: ImportError: initialization failed', exit 1)."""
+    import linkforge.kinematics.loop as loop
+
+    err = _hidden(make())
+
+    def boom(*a, **k):
+        raise err
+
+    monkeypatch.setattr(loop, "solve_loop", boom)
+    res = run("solve", "--input-angle", "60")
+    assert (res.exit_code, res.stderr.splitlines()) == (code, [line])
+
+
 @pytest.mark.parametrize("args,needles", [
     (("--foot", "0", "x", "0"), ("foot = 'x' is not a number", "metres")),
     (("--foot", "0", "nan", "-0.2"), ("foot Y = nan m is invalid", "finite")),

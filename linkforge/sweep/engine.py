@@ -26,7 +26,7 @@ import os
 import time
 import traceback
 
-from linkforge.errors import LinkforgeError, require
+from linkforge.errors import LinkforgeError, require, reraise_interruption
 from linkforge.sweep.errors import SweepError
 
 log = logging.getLogger(__name__)
@@ -272,9 +272,7 @@ def _unwrap(fn, *args, **kw):
     try:
         return fn(*args, **kw)
     except SystemError as exc:
-        inner = exc.__cause__ or exc.__context__
-        if isinstance(inner, BaseException) and not isinstance(inner, Exception):
-            raise inner from None
+        reraise_interruption(exc)
         raise
 
 
