@@ -37,14 +37,15 @@ def interruption_in(exc: BaseException) -> BaseException | None:
     A signal handler's exception (KeyboardInterrupt, the CLI's Terminated: BaseExceptions that are not
     Exceptions) raised while extension code runs comes back as that code's own error: an ImportError
     "initialization failed" from a module being imported, a SystemError from Ray, an error that wraps
-    either (`require`'s MissingDependencyError). The chain still holds the interruption.
+    either (`require`'s MissingDependencyError). The chain still holds the interruption. A context
+    hidden on purpose (`raise ... from None`) is not followed.
     """
     seen, e = set(), exc
     while e is not None and id(e) not in seen:
         seen.add(id(e))
         if not isinstance(e, Exception):
             return e
-        e = e.__cause__ or e.__context__
+        e = e.__cause__ if e.__cause__ is not None else (None if e.__suppress_context__ else e.__context__)
     return None
 
 

@@ -252,6 +252,19 @@ def _hidden(interruption: BaseException) -> Exception:
             return wrapped
 
 
+def test_an_interruption_hidden_on_purpose_stays_hidden():
+    from linkforge.errors import interruption_in
+
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise ValueError("said instead") from None
+    except ValueError as exc:
+        assert interruption_in(exc) is None
+    assert isinstance(interruption_in(_hidden(KeyboardInterrupt())), KeyboardInterrupt)
+
+
 @pytest.mark.parametrize("make,code,line", [
     (lambda: __import__("linkforge.cli", fromlist=["Terminated"]).Terminated(), 143, "linkforge: terminated"),
     (KeyboardInterrupt, 130, "linkforge: aborted"),
