@@ -31,7 +31,7 @@ import tomllib
 from linkforge.bench.errors import BenchError
 from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
 from linkforge.bench.steering import HEADING_GAIN
-from linkforge.export.writer import write_atomic
+from linkforge.export.writer import read_json_or_none, write_atomic
 from linkforge.terrain.course import COURSE_SEED
 
 log = logging.getLogger(__name__)
@@ -348,10 +348,8 @@ def _training_table(root: Path, cfg: dict) -> list[str]:
     limbs = list(cfg["limbs"]) + (["bennett-wheel"] if cfg["wheel"]["enabled"] else [])
     for limb in limbs:
         run = root / "train" / limb
-        try:
-            st = json.loads((run / "status.json").read_text())
-            rc = json.loads((run / "config.json").read_text())
-        except (OSError, ValueError):
+        st, rc = read_json_or_none(run / "status.json"), read_json_or_none(run / "config.json")
+        if st is None or rc is None:
             continue
         levels = rc.get("terrain", {}).get("levels")
         lvl = st.get("terrain_level")
@@ -371,17 +369,10 @@ HELDOUT_BOUND_PP = 10.0
 def _heldout_table(root: Path, cfg: dict) -> list[str]:
     """Completion on the study's course next to the same course with other rough surfaces."""
     seeds = [int(n) for n in cfg["traverse"].get("heldout_seeds", [])]
-    docs = {}
-    for n in seeds:
-        try:
-            docs[n] = json.loads((root / f"traverse_seed{n}" / "results.json").read_text())
-        except (OSError, ValueError):
-            continue
-    try:
-        base = json.loads((root / "traverse" / "results.json").read_text())
-    except (OSError, ValueError):
-        return []
-    if not docs:
+    docs = {n: read_json_or_none(root / f"traverse_seed{n}" / "results.json") for n in seeds}
+    docs = {n: d for n, d in docs.items() if d is not None}
+    base = read_json_or_none(root / "traverse" / "results.json")
+    if base is None or not docs:
         return []
     c0 = base["course"]["seed"]
     lines = ["## Held-out course seeds", "",
