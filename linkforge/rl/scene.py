@@ -104,8 +104,8 @@ def _add_contact_sensor(spec, name: str, objtype, objname: str, data: str, reduc
     s.type = mujoco.mjtSensor.mjSENS_CONTACT
     s.objtype = objtype
     s.objname = objname
-    s.reftype = mujoco.mjtObj.mjOBJ_GEOM
-    s.refname = GROUND
+    s.reftype = mujoco.mjtObj.mjOBJ_BODY
+    s.refname = "world"  # every ground geom (plane, heightfield, the pieces) and nothing of the robot
     # intprm = [data bits, reduce, num]: data bits found=1, force=2 (mjtConDataField order)
     bits = {"found": 1, "found force": 1 | 2}[data]
     s.intprm[0] = bits
@@ -118,41 +118,69 @@ def _add_contact_sensor(spec, name: str, objtype, objname: str, data: str, reduc
 HFIELD_DISABLE = int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
 
 
-def add_ground(spec: mujoco.MjSpec, terrain: Terrain, friction: float = 1.0):
-    """The terrain as a plane (flat) or a heightfield geom named "terrain" matching terrain.height_at."""
+def add_ground(spec: mujoco.MjSpec, terrain: Terrain, friction: float = 1.0) -> list:
+    """The terrain's geoms in the world body, all matching terrain.height_at: a plane (flat), one
+    heightfield named "terrain" (a terrain without pieces), or its pieces (boxes where the ground is
+    planar, heightfields where it is rough: linkforge.terrain.pieces). Returns the geoms."""
+    from linkforge.terrain.pieces import Patch
+
     wb = spec.worldbody
+    geoms = []
     if terrain.flat:
         g = wb.add_geom()
         g.name = GROUND
         g.type = mujoco.mjtGeom.mjGEOM_PLANE
         g.size = [0, 0, 0.05]
+        geoms.append(g)
+    elif not terrain.pieces:
+        geoms.append(_add_hfield(spec, terrain, GROUND, 0, terrain.heights.shape[0] - 1, 0,
+                                 terrain.heights.shape[1] - 1))
     else:
-        h = terrain.heights
-        lo, hi = float(h.min()), float(h.max())
-        span = max(hi - lo, 1e-3)
-        nx, ny = h.shape
-        hf = spec.add_hfield()
-        hf.name = GROUND
-        # MuJoCo: rows run along y, columns along x; elevation = data * size[2] (+ geom z).
-        hf.nrow, hf.ncol = ny, nx
-        ex, ey = terrain.extent
-        hf.size = [ex / 2, ey / 2, span, 0.1]
-        hf.userdata = ((h - lo) / span).T.astype(np.float32).ravel().tolist()
-        g = wb.add_geom()
-        g.name = GROUND
-        g.type = mujoco.mjtGeom.mjGEOM_HFIELD
-        g.hfieldname = GROUND
-        g.pos = [terrain.origin[0] + ex / 2, terrain.origin[1] + ey / 2, lo]
+        for k, p in enumerate(terrain.pieces):
+            name = f"{GROUND}_{k}"
+            if isinstance(p, Patch):
+                geoms.append(_add_hfield(spec, terrain, name, p.i0, p.i1, p.j0, p.j1))
+                continue
+            centre, half, quat = p.box()
+            g = wb.add_geom()
+            g.name = name
+            g.type = mujoco.mjtGeom.mjGEOM_BOX
+            g.pos, g.size, g.quat = centre, half, quat
+            geoms.append(g)
+    if any(g.type == mujoco.mjtGeom.mjGEOM_HFIELD for g in geoms):
         # MuJoCo collides a convex geom with a heightfield prism by prism; with its native CCD (the default
         # since 3.x) the ball toes sink and catch on the flat grid (the shipped Bennett policy falls in 16
         # of 16 runs walking sideways on an all-zero heightfield, 0 on a plane); libccd's MPR does not
         # (0 of 16). Only heightfield (and mesh) pairs take this path: plane, sphere, capsule and box pairs
-        # have analytic colliders, so plane scenes are unchanged. benchmarks/hfield_parity.py measures it.
+        # have analytic colliders, so plane and box ground is unchanged. benchmarks/hfield_parity.py measures it.
         spec.option.disableflags |= HFIELD_DISABLE
-    g.friction = [friction, 0.005, 0.0001]
-    g.contype = 1
-    g.conaffinity = 1
-    g.rgba = [0.55, 0.6, 0.65, 1]
+    for g in geoms:
+        g.friction = [friction, 0.005, 0.0001]
+        g.contype = 1
+        g.conaffinity = 1
+        g.rgba = [0.55, 0.6, 0.65, 1]
+    return geoms
+
+
+def _add_hfield(spec: mujoco.MjSpec, terrain: Terrain, name: str, i0: int, i1: int, j0: int, j1: int):
+    """A heightfield geom (and asset) of the samples heights[i0:i1 + 1, j0:j1 + 1]."""
+    h = terrain.heights[i0:i1 + 1, j0:j1 + 1]
+    hs = terrain.horizontal_scale
+    lo, hi = float(h.min()), float(h.max())
+    span = max(hi - lo, 1e-3)
+    nx, ny = h.shape
+    hf = spec.add_hfield()
+    hf.name = name
+    # MuJoCo: rows run along y, columns along x; elevation = data * size[2] (+ geom z).
+    hf.nrow, hf.ncol = ny, nx
+    ex, ey = (nx - 1) * hs, (ny - 1) * hs
+    hf.size = [ex / 2, ey / 2, span, 0.1]
+    hf.userdata = ((h - lo) / span).T.astype(np.float32).ravel().tolist()
+    g = spec.worldbody.add_geom()
+    g.name = name
+    g.type = mujoco.mjtGeom.mjGEOM_HFIELD
+    g.hfieldname = name
+    g.pos = [terrain.origin[0] + i0 * hs + ex / 2, terrain.origin[1] + j0 * hs + ey / 2, lo]
     return g
 
 
@@ -182,7 +210,7 @@ def apply_sim_options(m: mujoco.MjModel, sim: dict) -> None:
         m.opt.tolerance = float(sim["tolerance"])
 
 
-def _dress(spec: mujoco.MjSpec, ground) -> None:
+def _dress(spec: mujoco.MjSpec, ground: list) -> None:
     """For videos only: a sky and a 0.25 m checker on the ground, so that walking shows as motion
     under a tracking camera. Physics is untouched."""
     T = mujoco.mjtTexture
@@ -194,8 +222,9 @@ def _dress(spec: mujoco.MjSpec, ground) -> None:
     grid.rgb1, grid.rgb2 = [0.58, 0.62, 0.66], [0.46, 0.5, 0.54]
     mat = spec.add_material(name="linkforge_grid", texuniform=True, texrepeat=[2.0, 2.0])
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "linkforge_grid"
-    ground.material = "linkforge_grid"
-    ground.rgba = [1, 1, 1, 1]
+    for g in ground:
+        g.material = "linkforge_grid"
+        g.rgba = [1, 1, 1, 1]
 
 
 def load_scene(robot_xml: Path, terrain: Terrain, visual: bool = False, torque_limits: np.ndarray | None = None,

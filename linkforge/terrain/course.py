@@ -251,7 +251,56 @@ def to_terrain(course: CourseMap, direction: str = "forward") -> Terrain:
         raise TerrainError(f"direction = {direction!r} is unknown: choose forward or sideways")
     spawn = np.array([[[0.0, 0.0, float(course.height_at(0.0, 0.0))]]])
     return Terrain(heights=np.ascontiguousarray(heights), horizontal_scale=hs, origin=origin, spawn=spawn,
-                   tile_size=course.spec.length, tile_types=("course",), name=f"course_{direction}")
+                   tile_size=course.spec.length, tile_types=("course",), name=f"course_{direction}",
+                   pieces=course_pieces(course, direction))
+
+
+def course_pieces(course: CourseMap, direction: str = "forward") -> tuple:
+    """The course as boxes where it is planar (run-up, flat blocks, the smooth block's ramps and plateau,
+    run-out) and one heightfield per rough block (its ramps and noise): linkforge.terrain.pieces."""
+    from linkforge.terrain.pieces import Patch, Ramp
+
+    spec, hs = course.spec, course.horizontal_scale
+    x0, l0 = course.origin
+    nx, ny = course.heights.shape
+    s_end, l_end = x0 + (nx - 1) * hs, l0 + (ny - 1) * hs
+    rough = [(lo, lo + b.length) for b, lo in zip(spec.blocks, spec.edges[:-1], strict=False)
+             if b.kind == "rough_slope" and spec.noise > 0]
+    # the smooth profile's kinks along the course, and the rough blocks' ends, one sample further out: the
+    # noise starts at the block's edge, so the heightfield keeps the cell that ramps from the smooth
+    # ground up to the first noisy sample (as in one heightfield of the whole course)
+    cuts = {x0, s_end}
+    for b, lo in zip(spec.blocks, spec.edges[:-1], strict=False):
+        if b.kind != "flat":
+            cuts |= {lo, lo + b.ramp_length, lo + b.length - b.ramp_length, lo + b.length}
+    spans = []
+    for a, c in rough:
+        ia, ic = int(math.floor((a - x0) / hs + 1e-9)), int(math.ceil((c - x0) / hs - 1e-9))
+        ia, ic = max(ia - 1, 0), min(ic + 1, nx - 1)
+        spans.append((ia, ic))
+        cuts |= {x0 + ia * hs, x0 + ic * hs}
+    cuts = sorted(c for c in cuts if x0 - 1e-9 <= c <= s_end + 1e-9)
+    strips = []  # (s0, s1, h0, h1) outside the rough spans, merged where the slope carries on
+    for a, c in zip(cuts[:-1], cuts[1:], strict=False):
+        mid = (a + c) / 2
+        if c - a < 1e-9 or any(x0 + ia * hs <= mid <= x0 + ic * hs for ia, ic in spans):
+            continue
+        ha, hc = float(spec.profile(np.array(a))), float(spec.profile(np.array(c)))
+        if strips and abs(strips[-1][1] - a) < 1e-9:
+            s0, _, h0, h1 = strips[-1]
+            if abs((hc - ha) / (c - a) - (h1 - h0) / (a - s0)) < 1e-9:
+                strips[-1] = (s0, c, h0, hc)
+                continue
+        strips.append((a, c, ha, hc))
+    pieces = []
+    for s0, s1, h0, h1 in strips:  # course frame (progress s, lateral l) to the world frame of to_terrain
+        if direction == "forward":
+            pieces.append(Ramp(float(s0), float(s1), float(l0), float(l_end), h0, h1, "x"))
+        else:
+            pieces.append(Ramp(-float(l_end), -float(l0), float(s0), float(s1), h0, h1, "y"))
+    for ia, ic in spans:
+        pieces.append(Patch(ia, ic, 0, ny - 1) if direction == "forward" else Patch(0, ny - 1, ia, ic))
+    return tuple(pieces)
 
 
 def heights_sha256(course: CourseMap) -> str:

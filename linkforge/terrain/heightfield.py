@@ -29,6 +29,7 @@ class Terrain:
 
     heights: (nx, ny) metres. spawn: (levels, types, 3) world points at the tile centres (z = ground).
     tile_types: the type name of each column. A flat terrain has ``heights is None`` (a plane).
+    pieces: where the ground is planar, boxes instead of heightfield (`linkforge.terrain.pieces`).
     """
 
     heights: np.ndarray | None
@@ -38,6 +39,7 @@ class Terrain:
     tile_size: float = 8.0
     tile_types: tuple[str, ...] = ("flat",)
     name: str = "custom"
+    pieces: tuple = ()  # Ramp / Patch (linkforge.terrain.pieces); () = one heightfield of all the samples
 
     def __post_init__(self):
         if self.heights is not None:
@@ -53,6 +55,13 @@ class Terrain:
             self.spawn = self.spawn[None]
         if self.spawn.ndim != 3 or self.spawn.shape[-1] != 3:
             raise TerrainError(f"spawn shape = {self.spawn.shape} is invalid: need (levels, types, 3)")
+        self.pieces = tuple(self.pieces)
+        if self.pieces:
+            if self.heights is None:
+                raise TerrainError("pieces need heights: a flat terrain (heights None) is a plane")
+            from linkforge.terrain.pieces import check_pieces
+
+            check_pieces(self)
 
     @property
     def flat(self) -> bool:

@@ -44,3 +44,31 @@ def test_warp_matches_native_two_worlds(robot_cache):
     # and the two worlds stayed different (the batch is not one world copied)
     assert (native.qpos[0, 2] - native.qpos[1, 2]).abs() > 1e-4 or (native.qpos[0, 0] - native.qpos[1, 0]).abs() > 1e-4
     native.close()
+
+
+@pytest.mark.slow
+def test_warp_collides_the_course_pieces_as_native(robot_cache):
+    """The course is boxes where it is planar and a heightfield on the rough block: a limp robot dropped
+    on the flat block's box and one dropped on the rough heightfield land where native MuJoCo lands them."""
+    pytest.importorskip("mujoco_warp")
+    from linkforge.rl.backends.warp import WarpBackend
+    from linkforge.terrain import build
+
+    m, info, _ = load_scene(robot_xml_path("bennett", "closed", robot_cache), build("course", direction="forward"))
+    assert m.nhfield == 1 and m.ngeom > 5
+    native = MujocoCPU([m], 2, nthread=1)
+    warp = WarpBackend([m], 2, device="cpu")
+    ids = torch.arange(2)
+    qpos = torch.as_tensor(np.stack([info.home_qpos, info.home_qpos]))
+    qpos[1, 0], qpos[1, 2] = 19.0, qpos[1, 2] + 0.7  # above the rough block's up-ramp
+    qvel = torch.zeros(2, m.nv, dtype=torch.float64)
+    native.set_state(ids, qpos, qvel)
+    warp.set_state(ids, qpos, qvel)
+    tau = torch.zeros(2, m.nu, dtype=torch.float64)
+    for _ in range(100):  # 0.5 s: falling and settling
+        native.step(tau)
+        warp.step(tau.to(torch.float32))
+    assert not warp.unstable().any() and not native.unstable().any()
+    assert float(native.qpos[1, 2]) > 0.3  # it rests on the ramp, not fallen through to z = 0
+    assert (warp.qpos[:, :3].double() - native.qpos[:, :3]).abs().max() < 1e-2
+    native.close()
