@@ -183,10 +183,12 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
 @click.option("--robots", type=ROBOTS, default=None, help="Benchmark robots per limb and direction.")
 @click.option("--seed", type=seed_type(), default=None)
 @click.option("--device", default=None, help="Torch device (cpu, cuda); cpu trains on native MuJoCo, cuda on MuJoCo Warp.")
+@click.option("--jobs", type=Bounded("jobs", 1, 64, integer=True), default=None,
+              help="Trainings at once, each in its own process on one thread (default: the preset's; cpu 2, gpu 1).")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("study"), show_default=True,
               help="Study directory; rerunning resumes it.")
 @click.option("--force", is_flag=True, help="Rerun every stage even when it is up to date.")
-def study(preset, config_path, limbs, iterations, envs, robots, seed, device, out, force):
+def study(preset, config_path, limbs, iterations, envs, robots, seed, device, jobs, out, force):
     """The whole comparison, resumable: build the limbs, train each, run the benchmarks, write the report.
 
     Each stage is skipped when its outputs exist and its inputs (configs, upstream outputs) are
@@ -205,7 +207,7 @@ def study(preset, config_path, limbs, iterations, envs, robots, seed, device, ou
         check_study_toml(config_path, preset)
     check_output_dir(out, kinds=("study",), into=True)
     cfg = load_study_config(preset=preset, path=config_path, limbs=limbs, iterations=iterations, envs=envs,
-                            robots=robots, seed=seed, device=device)
+                            robots=robots, seed=seed, device=device, jobs=jobs)
     check_study_values(cfg)
     done = run_study(cfg, out, force=force, progress=_say, command_line=_command_line())
     for d in done:

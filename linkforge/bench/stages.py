@@ -57,6 +57,10 @@ class Stage:
     inputs: Callable[[], object]
     outputs: list[str]
     run: Callable[[], None]
+    # Stages next to each other with the same group may run at once (run_stages' jobs): each then runs
+    # child = (function, args), both picklable, in its own process; it must do what run() does.
+    group: str = ""
+    child: tuple | None = None
 
 
 def stamp_path(root: Path, name: str) -> Path:
@@ -87,33 +91,91 @@ def up_to_date(root: Path, stage: Stage, inputs_hash: str) -> tuple[bool, str]:
 
 
 def run_stages(root: Path, stages: list[Stage], force: bool = False,
-               progress: Callable[[str], None] | None = None) -> list[dict]:
-    """Run each stage that is not up to date, in order; returns what happened to each."""
+               progress: Callable[[str], None] | None = None, jobs: int = 1) -> list[dict]:
+    """Run each stage that is not up to date, in order; returns what happened to each. jobs > 1: stages
+    next to each other in one group run up to `jobs` at a time, each in its own process."""
     root = Path(root)
     say = progress or log.info
     names = [s.name for s in stages]
     if len(set(names)) != len(names):
         raise StudyError(f"stage names must be unique: {names}")
     done = []
-    for st in stages:
-        ih = hash_json(st.inputs())
-        ok, why = (False, "forced") if force else up_to_date(root, st, ih)
-        if ok:
-            say(f"{st.name}: up to date, skipped")
-            done.append({"stage": st.name, "status": "skipped"})
-            continue
-        say(f"{st.name}: running ({why})")
-        sp = stamp_path(root, st.name)
-        if sp.exists():
-            sp.unlink()  # an interrupted rerun must not leave the old stamp claiming success
-        t0 = time.time()
-        st.run()
-        wall = time.time() - t0
-        missing = [p for p in st.outputs if not (root / p).exists()]
-        if missing:
-            raise StudyError(f"stage {st.name} finished without writing {', '.join(missing)}")
-        files = {str(p): sha256_file(root / p) for p in files_of(root, st.outputs)}
-        write_atomic(sp, json.dumps({"stage": st.name, "inputs": ih, "files": files, "wall_s": wall,
-                                     "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}, indent=2) + "\n")
-        done.append({"stage": st.name, "status": "ran", "wall_s": wall})
+    i = 0
+    while i < len(stages):
+        st = stages[i]
+        batch = [st]
+        if jobs > 1 and st.group and st.child is not None:
+            while i + len(batch) < len(stages) and stages[i + len(batch)].group == st.group \
+                    and stages[i + len(batch)].child is not None:
+                batch.append(stages[i + len(batch)])
+        i += len(batch)
+        todo = []
+        for s in batch:
+            ih = hash_json(s.inputs())
+            ok, why = (False, "forced") if force else up_to_date(root, s, ih)
+            if ok:
+                say(f"{s.name}: up to date, skipped")
+                done.append({"stage": s.name, "status": "skipped"})
+                continue
+            say(f"{s.name}: running ({why})")
+            sp = stamp_path(root, s.name)
+            if sp.exists():
+                sp.unlink()  # an interrupted rerun must not leave the old stamp claiming success
+            todo.append((s, ih))
+        if len(todo) > 1:
+            walls = _run_processes([s for s, _ in todo], jobs)
+        else:
+            walls = []
+            for s, _ in todo:
+                t0 = time.time()
+                s.run()
+                walls.append(time.time() - t0)
+        for (s, ih), wall in zip(todo, walls, strict=True):
+            done.append(_finish(root, s, ih, wall))
     return done
+
+
+def _finish(root: Path, st: Stage, ih: str, wall: float) -> dict:
+    missing = [p for p in st.outputs if not (root / p).exists()]
+    if missing:
+        raise StudyError(f"stage {st.name} finished without writing {', '.join(missing)}")
+    files = {str(p): sha256_file(root / p) for p in files_of(root, st.outputs)}
+    write_atomic(stamp_path(root, st.name), json.dumps({"stage": st.name, "inputs": ih, "files": files, "wall_s": wall,
+                                                        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")},
+                                                       indent=2) + "\n")
+    return {"stage": st.name, "status": "ran", "wall_s": wall}
+
+
+def _call(fn_args) -> None:
+    fn, args = fn_args
+    fn(*args)
+
+
+def _run_processes(stages: list[Stage], jobs: int) -> list[float]:
+    """Each stage's child in a fresh (spawned) process, `jobs` at a time; their wall times. A stage
+    whose process fails stops the rest and raises StudyError (their stamps stay unwritten)."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")  # a fresh interpreter: no forked torch or MuJoCo threads
+    pending, running, walls = list(enumerate(stages)), {}, [0.0] * len(stages)
+    failed = None
+    while (pending and failed is None) or running:
+        while pending and failed is None and len(running) < jobs:
+            k, st = pending.pop(0)
+            p = ctx.Process(target=_call, args=(st.child,), name=st.name)
+            p.start()
+            running[k] = (p, time.time())
+        time.sleep(0.5)
+        for k, (p, t0) in list(running.items()):
+            if p.exitcode is None:
+                continue
+            p.join()
+            del running[k]
+            walls[k] = time.time() - t0
+            if p.exitcode != 0 and failed is None:
+                failed = (stages[k].name, p.exitcode)
+                for q, _ in running.values():
+                    q.terminate()
+    if failed is not None:
+        raise StudyError(f"stage {failed[0]} failed in its process (exit code {failed[1]}): see its messages above")
+    return walls

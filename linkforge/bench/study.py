@@ -40,6 +40,9 @@ PRESETS: dict = {
     "cpu": {
         "limbs": ["bennett", "planar", "spherical"],
         "seed": 0,
+        # trainings at once, each in its own process on one thread (on 2 cores two one-thread runs do
+        # about 1.5x the work of one run on both; a run's result does not depend on its thread count)
+        "jobs": 2,
         "train": {
             "terrain": "course-types",  # held out from the course: linkforge.terrain.grid
             "model": "closed",
@@ -62,6 +65,7 @@ PRESETS: dict = {
     "gpu": {
         "limbs": ["bennett", "planar", "spherical"],
         "seed": 0,
+        "jobs": 1,  # one GPU: one training at a time
         "train": {
             "terrain": "rough",
             "model": "closed",
@@ -94,7 +98,7 @@ def _merge(base: dict, over: dict) -> dict:
 
 
 def load_study_config(preset: str = "cpu", path: Path | None = None, limbs=None, iterations=None, envs=None,
-                      robots=None, seed=None, device=None) -> dict:
+                      robots=None, seed=None, device=None, jobs=None) -> dict:
     """The preset <- TOML file <- command-line values, validated."""
     if preset not in PRESETS:
         raise BenchError(f"preset = {preset!r} is unknown: choose one of {', '.join(PRESETS)}")
@@ -125,6 +129,8 @@ def load_study_config(preset: str = "cpu", path: Path | None = None, limbs=None,
         cfg["wheel"]["robots"] = robots
     if seed is not None:
         cfg["seed"] = seed
+    if jobs is not None:
+        cfg["jobs"] = jobs
     if device is not None:
         # the device picks the physics, as for the benchmarks: native MuJoCo on the CPU (MuJoCo Warp
         # runs there too, but compiles for minutes and then steps far slower), MuJoCo Warp on a GPU
@@ -139,6 +145,9 @@ def _validate(cfg: dict) -> None:
     from linkforge.bench.traverse import parse_directions, parse_limbs
 
     parse_limbs(cfg["limbs"], allowed=("bennett", "planar", "spherical"))
+    j = cfg.get("jobs", 1)
+    if not (isinstance(j, int) and not isinstance(j, bool) and 1 <= j <= 64):
+        raise BenchError(f"jobs = {j!r} is invalid: it must be an integer in [1, 64] (trainings at once)")
     t = cfg["train"]
     for k in ("envs", "iterations"):
         if not (isinstance(t[k], int) and t[k] >= 1):
@@ -202,7 +211,10 @@ def init_source(tcfg: dict, limb: str) -> Path | None:
     return Path(src.format(limb=limb))
 
 
-def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool = False) -> Stage:
+def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool = False,
+                 nthread: int | None = None) -> Stage:
+    """nthread: the run's torch and MuJoCo threads (None: the config's); not an input, since a run's
+    result does not depend on it."""
     from linkforge.rl.checkpoints import latest_checkpoint
 
     run_dir = root / "train" / limb
@@ -235,6 +247,8 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
         else:
             say(f"train/{limb}: resuming from {latest_checkpoint(run_dir).name}")
         over = _merge(tcfg.get("overrides", {}), tcfg.get("limb", {}).get(limb, {}))
+        if nthread is not None:
+            over = _merge(over, {"env": {"nthread": int(nthread)}})
 
         def cb(st):
             i = st["iteration"]
@@ -246,7 +260,18 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
               backend=tcfg["backend"], device=tcfg["device"], seed=int(cfg["seed"]), out=run_dir, resume=resume,
               overrides=over, callback=cb, cache_dir=root / "cache", init_from=None if resume else init)
 
-    return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run)
+    child = (_train_in_process, (str(root), cfg, limb, fresh))
+    return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run, group="train", child=child)
+
+
+def _train_in_process(root: str, cfg: dict, limb: str, fresh: bool) -> None:
+    """A train stage run in its own process (run_stages with jobs > 1), on one thread."""
+    import sys
+
+    def say(msg):
+        print(msg, file=sys.stderr, flush=True)
+
+    _train_stage(Path(root), cfg, limb, cfg["train"], say, fresh, nthread=1).run()
 
 
 def _traverse_stage(root: Path, cfg: dict, course_seed: int | None = None) -> Stage:
@@ -317,10 +342,8 @@ def _report_stage(root: Path, cfg: dict) -> Stage:
 
 def stages_for(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
     """The study's stages in order; fresh: training starts over instead of resuming a checkpoint."""
-    st = []
-    for limb in cfg["limbs"]:
-        st.append(_build_stage(root, limb))
-        st.append(_train_stage(root, cfg, limb, cfg["train"], say, fresh))
+    st = [_build_stage(root, limb) for limb in cfg["limbs"]]
+    st += [_train_stage(root, cfg, limb, cfg["train"], say, fresh) for limb in cfg["limbs"]]
     st.append(_traverse_stage(root, cfg))
     st += [_traverse_stage(root, cfg, int(n)) for n in cfg["traverse"].get("heldout_seeds", [])]
     if cfg["wheel"]["enabled"]:
@@ -405,7 +428,9 @@ def render_study(root: Path, cfg: dict) -> str:
              f"model `{t['model']}`), "
              + (f"starting from the policies `{t['init_from']}`"
                 + (" (examples/policies/<limb>, trained on flat ground)" if t["init_from"] == "shipped" else "")
-                if t.get("init_from") else "from scratch") + ".", "",
+                if t.get("init_from") else "from scratch") + "."
+             + (f" Up to {cfg['jobs']} trainings ran at once, each in its own process on one thread."
+                if int(cfg.get("jobs", 1)) > 1 else ""), "",
              "| stage | wall time of its last run (s) |", "|---|---|"]
     for k, v in walls.items():
         lines.append(f"| {k} | {v:.0f} |")
@@ -433,6 +458,7 @@ def run_study(cfg: dict, out: Path, force: bool = False, progress=None, command_
     write_atomic(root / "study.json", json.dumps({k: v for k, v in cfg.items() if not k.startswith("_")},
                                                  indent=1) + "\n")
     t0 = time.time()
-    done = run_stages(root, stages_for(root, cfg, say, fresh=force), force=force, progress=say)
+    done = run_stages(root, stages_for(root, cfg, say, fresh=force), force=force, progress=say,
+                      jobs=int(cfg.get("jobs", 1)))
     say(f"study finished in {time.time() - t0:.0f} s")
     return done

@@ -68,3 +68,46 @@ def test_interrupted_stage_resumes(tmp_path):
 def test_stage_must_write_its_outputs(tmp_path):
     with pytest.raises(StudyError, match="without writing"):
         run_stages(tmp_path, [Stage("lazy", lambda: {}, ["nothing.txt"], lambda: None)])
+
+
+def _meet(root: str, me: str, other: str) -> None:
+    """A child stage that finishes only once the other one has started: it proves the two ran at once."""
+    import os
+    import time
+    from pathlib import Path
+
+    r = Path(root)
+    (r / f"{me}.started").write_text(str(os.getpid()))
+    t0 = time.time()
+    while not (r / f"{other}.started").exists():
+        if time.time() - t0 > 60:
+            raise SystemExit(3)
+        time.sleep(0.05)
+    (r / f"{me}.txt").write_text("done\n")
+
+
+def test_a_group_runs_at_once_in_separate_processes(tmp_path):
+    import os
+
+    def stage(me, other):
+        return Stage(me, lambda: {"s": me}, [f"{me}.txt"], lambda: None, group="g",
+                     child=(_meet, (str(tmp_path), me, other)))
+
+    done = run_stages(tmp_path, [stage("a", "b"), stage("b", "a")], jobs=2)
+    assert [d["status"] for d in done] == ["ran", "ran"]
+    pids = {(tmp_path / f"{n}.started").read_text() for n in "ab"}
+    assert len(pids) == 2 and str(os.getpid()) not in pids
+    assert stamp_path(tmp_path, "a").exists() and stamp_path(tmp_path, "b").exists()
+    # up to date now: nothing starts
+    assert [d["status"] for d in run_stages(tmp_path, [stage("a", "b"), stage("b", "a")], jobs=2)] == ["skipped"] * 2
+
+
+def _fail() -> None:
+    raise SystemExit(5)
+
+
+def test_a_failing_process_stops_the_group_without_a_stamp(tmp_path):
+    st = [Stage(n, lambda: {}, [f"{n}.txt"], lambda: None, group="g", child=(_fail, ())) for n in ("a", "b")]
+    with pytest.raises(StudyError, match="failed in its process"):
+        run_stages(tmp_path, st, jobs=2)
+    assert not stamp_path(tmp_path, "a").exists() and not stamp_path(tmp_path, "b").exists()

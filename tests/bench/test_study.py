@@ -159,3 +159,34 @@ def test_gpu_preset_runs_end_to_end_on_a_cpu(tmp_path, bench_cache):
     report = (out / "report.md").read_text()
     assert "Preset `gpu`" in report and "terrain `rough` (legged_gym's curriculum" in report
     assert "## Wheel-leg benchmark" in report and "## Traverse benchmark" in report
+
+
+@pytest.mark.slow
+def test_two_trainings_at_once_train_what_one_at_a_time_trains(tmp_path):
+    """jobs = 2 (the cpu preset's): the limbs train side by side, each in its own process on one thread,
+    and each run's weights are the ones the same run trains alone on the machine's threads."""
+    import torch
+
+    cfg_file = tmp_path / "tiny.toml"
+    cfg_file.write_text(TINY.replace("heldout_seeds = [1]", "heldout_seeds = []"))
+    weights = {}
+    for jobs in (1, 2):
+        c = load_study_config(preset="cpu", path=cfg_file, limbs="bennett,planar", iterations=1, envs=4, robots=1,
+                              jobs=jobs)
+        c["train"]["terrain"] = "flat"
+        out = tmp_path / f"jobs{jobs}"
+        s = _status(run_study(c, out))
+        assert s["train/bennett"] == s["train/planar"] == "ran"
+        nthread = {limb: json.loads((out / f"train/{limb}/config.json").read_text())["env"]["nthread"]
+                   for limb in ("bennett", "planar")}
+        assert set(nthread.values()) == ({1} if jobs == 2 else {0})  # 0: the config's one thread per core
+        weights[jobs] = {limb: torch.load(out / f"train/{limb}/checkpoints/model_1.pt", weights_only=False)
+                         for limb in ("bennett", "planar")}
+        if jobs == 2:
+            assert "2 trainings ran at once" in (out / "report.md").read_text()
+    for limb in ("bennett", "planar"):
+        for part in ("actor_state_dict", "critic_state_dict"):
+            a, b = weights[1][limb][part], weights[2][limb][part]
+            assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a), (limb, part)
+    with pytest.raises(BenchError, match="jobs = 0"):
+        load_study_config(jobs=0)
