@@ -58,7 +58,8 @@ class Stage:
     outputs: list[str]
     run: Callable[[], None]
     # Stages next to each other with the same group may run at once (run_stages' jobs): each then runs
-    # child = (function, args), both picklable, in its own process; it must do what run() does.
+    # child = (function, args), both picklable, in its own process as function(*args, threads=T); it must
+    # do what run() does, on T threads (1 while another stage of the group runs, 0 = all when it is alone).
     group: str = ""
     child: tuple | None = None
 
@@ -146,9 +147,9 @@ def _finish(root: Path, st: Stage, ih: str, wall: float) -> dict:
     return {"stage": st.name, "status": "ran", "wall_s": wall}
 
 
-def _call(fn_args) -> None:
+def _call(fn_args, threads: int) -> None:
     fn, args = fn_args
-    fn(*args)
+    fn(*args, threads=threads)
 
 
 def _run_processes(stages: list[Stage], jobs: int) -> list[float]:
@@ -162,7 +163,8 @@ def _run_processes(stages: list[Stage], jobs: int) -> list[float]:
     while (pending and failed is None) or running:
         while pending and failed is None and len(running) < jobs:
             k, st = pending.pop(0)
-            p = ctx.Process(target=_call, args=(st.child,), name=st.name)
+            alone = not pending and not running
+            p = ctx.Process(target=_call, args=(st.child, 0 if alone else 1), name=st.name)
             p.start()
             running[k] = (p, time.time())
         time.sleep(0.5)

@@ -41,7 +41,8 @@ PRESETS: dict = {
         "limbs": ["bennett", "planar", "spherical"],
         "seed": 0,
         # trainings at once, each in its own process on one thread (on 2 cores two one-thread runs do
-        # about 1.5x the work of one run on both; a run's result does not depend on its thread count)
+        # about 1.5x the work of one run on both; a run's result does not depend on its thread count);
+        # a run that starts with no other left to run gets every core
         "jobs": 2,
         "train": {
             "terrain": "course-types",  # held out from the course: linkforge.terrain.grid
@@ -264,14 +265,14 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
     return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run, group="train", child=child)
 
 
-def _train_in_process(root: str, cfg: dict, limb: str, fresh: bool) -> None:
-    """A train stage run in its own process (run_stages with jobs > 1), on one thread."""
+def _train_in_process(root: str, cfg: dict, limb: str, fresh: bool, threads: int = 1) -> None:
+    """A train stage run in its own process (run_stages with jobs > 1) on `threads` threads (0: the config's)."""
     import sys
 
     def say(msg):
         print(msg, file=sys.stderr, flush=True)
 
-    _train_stage(Path(root), cfg, limb, cfg["train"], say, fresh, nthread=1).run()
+    _train_stage(Path(root), cfg, limb, cfg["train"], say, fresh, nthread=threads or None).run()
 
 
 def _traverse_stage(root: Path, cfg: dict, course_seed: int | None = None) -> Stage:
@@ -429,7 +430,8 @@ def render_study(root: Path, cfg: dict) -> str:
              + (f"starting from the policies `{t['init_from']}`"
                 + (" (examples/policies/<limb>, trained on flat ground)" if t["init_from"] == "shipped" else "")
                 if t.get("init_from") else "from scratch") + "."
-             + (f" Up to {cfg['jobs']} trainings ran at once, each in its own process on one thread."
+             + (f" Up to {cfg['jobs']} trainings ran at once, each in its own process (one thread each while"
+                " another ran)."
                 if int(cfg.get("jobs", 1)) > 1 else ""), "",
              "| stage | wall time of its last run (s) |", "|---|---|"]
     for k, v in walls.items():

@@ -70,7 +70,7 @@ def test_stage_must_write_its_outputs(tmp_path):
         run_stages(tmp_path, [Stage("lazy", lambda: {}, ["nothing.txt"], lambda: None)])
 
 
-def _meet(root: str, me: str, other: str) -> None:
+def _meet(root: str, me: str, other: str, threads: int) -> None:
     """A child stage that finishes only once the other one has started: it proves the two ran at once."""
     import os
     import time
@@ -83,7 +83,7 @@ def _meet(root: str, me: str, other: str) -> None:
         if time.time() - t0 > 60:
             raise SystemExit(3)
         time.sleep(0.05)
-    (r / f"{me}.txt").write_text("done\n")
+    (r / f"{me}.txt").write_text(f"{threads}\n")
 
 
 def test_a_group_runs_at_once_in_separate_processes(tmp_path):
@@ -97,12 +97,14 @@ def test_a_group_runs_at_once_in_separate_processes(tmp_path):
     assert [d["status"] for d in done] == ["ran", "ran"]
     pids = {(tmp_path / f"{n}.started").read_text() for n in "ab"}
     assert len(pids) == 2 and str(os.getpid()) not in pids
+    # each started beside the other: one thread each
+    assert [(tmp_path / f"{n}.txt").read_text() for n in "ab"] == ["1\n", "1\n"]
     assert stamp_path(tmp_path, "a").exists() and stamp_path(tmp_path, "b").exists()
     # up to date now: nothing starts
     assert [d["status"] for d in run_stages(tmp_path, [stage("a", "b"), stage("b", "a")], jobs=2)] == ["skipped"] * 2
 
 
-def _fail() -> None:
+def _fail(threads: int) -> None:
     raise SystemExit(5)
 
 
