@@ -289,8 +289,13 @@ def _traverse_stage(root: Path, cfg: dict, course_seed: int | None = None) -> St
 
     def inputs():
         from linkforge import __version__
+        from linkforge.bench.traverse import course_doc
+        from linkforge.terrain.course import CourseSpec
 
-        return {"traverse": tv, "seed": cfg["seed"], "version": __version__,
+        # the course as simulated (its heights and the geoms they become), so a change of the course's
+        # collision model reruns the benchmark
+        course = course_doc(CourseSpec(seed=int(tv.get("course_seed", COURSE_SEED))))
+        return {"traverse": tv, "seed": cfg["seed"], "version": __version__, "course": course,
                 "policies": {k: hash_outputs(root, [v]) for k, v in pols.items()}}
 
     def run():

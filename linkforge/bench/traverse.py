@@ -89,7 +89,11 @@ def resolve_policies(limbs: list[str], given: dict[str, Path]) -> dict[str, Path
 
 
 def course_doc(spec: CourseSpec) -> dict:
-    """The course as the records give it: its blocks, its noise seed and its height map's sha256."""
+    """The course as the records give it: its blocks, its noise seed, its height map's sha256 and the
+    geoms the simulator collides with (forward layout: boxes where planar, heightfields where rough)."""
+    from linkforge.terrain.course import course_pieces
+
+    course = build_course(spec)
     return {
         "blocks": [asdict(b) for b in spec.blocks],
         "block_names": spec.block_names,
@@ -101,7 +105,8 @@ def course_doc(spec: CourseSpec) -> dict:
         "horizontal_scale": spec.horizontal_scale,
         "noise": spec.noise,
         "seed": spec.seed,
-        "heights_sha256": heights_sha256(build_course(spec)),
+        "heights_sha256": heights_sha256(course),
+        "ground": [{"kind": type(p).__name__.lower(), **asdict(p)} for p in course_pieces(course, "forward")],
     }
 
 
