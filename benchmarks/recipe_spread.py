@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 BIN = Path(sys.executable).parent
+CMD_MARGIN = "[commands]\nlin_vel_x = [-1.25, 1.25]\nlin_vel_y = [-1.25, 1.25]"
 # name: (training seed, TOML lines over the limb's config, what changes)
 VARIANTS = {
     "seed0": (0, "", "the recipe (the study's run, first 200 iterations)"),
@@ -36,6 +37,8 @@ VARIANTS = {
     "height_noise": (0, "[noise]\nheight = 0.04", "height-scan noise 0.04 m (legged_gym's 0.1 scaled to the 0.2 m base)"),
     "rough_share": (0, "[terrain]\nproportions = [0.1, 0.3, 0.6]", "tile mix flat / smooth / rough 0.1 / 0.3 / 0.6 (was 0.2 / 0.4 / 0.4)"),
     "rough_rising": (0, "[terrain]\nrough_noise = [0.02, 0.08]", "rough noise rising with the level, +-0.02 to +-0.08 m (was 0.05)"),
+    "cmd_margin": (0, CMD_MARGIN, "commands vx, vy in [-1.25, 1.25] m/s (was [-1, 1]): the course's 1 m/s inside the range"),
+    "cmd_margin_seed1": (1, CMD_MARGIN, "the same, training seed 1"),
 }
 COURSE_SEEDS = (7, 8)
 

@@ -30,12 +30,15 @@ def test_each_variant_changes_only_its_knob(tmp_path, limb):
     base = load_config(limb)
     expected = {"height_noise": [".noise.height"], "rough_share": [".terrain.proportions"],
                 "rough_rising": [".terrain.rough_noise"]}
+    margin = [".commands.lin_vel_x", ".commands.lin_vel_y"]
+    expected |= {"cmd_margin": margin, "cmd_margin_seed1": margin}
     for name, (seed, toml, _) in b.VARIANTS.items():
         f = tmp_path / f"{name}.toml"
         f.write_text(f'extends = "{limb}"\n{toml}\n')
         changed = _diff(base, load_config(limb, path=f))
         assert changed == expected.get(name, []), name
-        assert (seed == 0) == (not name.startswith("seed") or name == "seed0"), name
+        # a variant named ...seedN trains on seed N, every other one on the study's seed 0
+        assert seed == (int(name.rsplit("seed", 1)[1]) if "seed" in name else 0), name
 
 
 def test_an_unknown_variant_is_refused(tmp_path):
