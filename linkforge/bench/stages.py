@@ -141,9 +141,10 @@ def _finish(root: Path, st: Stage, ih: str, wall: float) -> dict:
     if missing:
         raise StudyError(f"stage {st.name} finished without writing {', '.join(missing)}")
     files = {str(p): sha256_file(root / p) for p in files_of(root, st.outputs)}
+    now = time.time()
     write_atomic(stamp_path(root, st.name), json.dumps({"stage": st.name, "inputs": ih, "files": files, "wall_s": wall,
-                                                        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")},
-                                                       indent=2) + "\n")
+                                                        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                                                        "span_unix": [now - wall, now]}, indent=2) + "\n")
     return {"stage": st.name, "status": "ran", "wall_s": wall}
 
 

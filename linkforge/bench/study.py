@@ -29,7 +29,7 @@ from pathlib import Path
 import tomllib
 
 from linkforge.bench.errors import BenchError
-from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
+from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages, stamp_path
 from linkforge.bench.steering import HEADING_GAIN
 from linkforge.export.writer import read_json_or_none, write_atomic
 from linkforge.terrain.course import COURSE_SEED
@@ -358,6 +358,19 @@ def stages_for(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
     return st
 
 
+def _concurrency_note(root: Path, cfg: dict) -> str:
+    """Whether the training stages' last runs overlapped in time (the spans their stamps record)."""
+    spans = []
+    for limb in cfg["limbs"]:
+        d = read_json_or_none(stamp_path(root, f"train/{limb}")) or {}
+        if isinstance(d.get("span_unix"), list) and len(d["span_unix"]) == 2:
+            spans.append(tuple(float(x) for x in d["span_unix"]))
+    most = max((sum(a < e and s < b for s, e in spans) for a, b in spans), default=0)
+    if most > 1:
+        return f" Up to {most} trainings ran at once (`jobs` = {cfg.get('jobs', 1)}), each in its own process."
+    return " The trainings ran one after another." if len(spans) > 1 else ""
+
+
 def _stamp_walls(root: Path) -> dict[str, float]:
     out = {}
     for f in sorted((root / ".stamps").glob("*.json")):
@@ -435,9 +448,7 @@ def render_study(root: Path, cfg: dict) -> str:
              + (f"starting from the policies `{t['init_from']}`"
                 + (" (examples/policies/<limb>, trained on flat ground)" if t["init_from"] == "shipped" else "")
                 if t.get("init_from") else "from scratch") + "."
-             + (f" Up to {cfg['jobs']} trainings ran at once, each in its own process (one thread each while"
-                " another ran)."
-                if int(cfg.get("jobs", 1)) > 1 else ""), "",
+             + _concurrency_note(root, cfg), "",
              "| stage | wall time of its last run (s) |", "|---|---|"]
     for k, v in walls.items():
         lines.append(f"| {k} | {v:.0f} |")

@@ -182,8 +182,9 @@ def test_two_trainings_at_once_train_what_one_at_a_time_trains(tmp_path):
         assert set(nthread.values()) == ({1} if jobs == 2 else {0})  # 0: the config's one thread per core
         weights[jobs] = {limb: torch.load(out / f"train/{limb}/checkpoints/model_1.pt", weights_only=False)
                          for limb in ("bennett", "planar")}
-        if jobs == 2:
-            assert "2 trainings ran at once" in (out / "report.md").read_text()
+        report = (out / "report.md").read_text()
+        assert ("Up to 2 trainings ran at once" in report) == (jobs == 2)
+        assert ("ran one after another" in report) == (jobs == 1)
     for limb in ("bennett", "planar"):
         for part in ("actor_state_dict", "critic_state_dict"):
             a, b = weights[1][limb][part], weights[2][limb][part]
