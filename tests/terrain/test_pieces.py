@@ -100,3 +100,28 @@ def test_a_course_without_noise_is_boxes_only():
     assert all(isinstance(p, Ramp) for p in t.pieces)
     m, _ = _compiled(t)
     assert {int(g) for g in m.geom_type} == {int(mujoco.mjtGeom.mjGEOM_BOX)}
+
+
+@pytest.mark.parametrize("direction", ["forward", "sideways"])
+def test_pieces_of_a_course_off_the_grid(direction):
+    """Block edges and ramp ends between samples, another sampling: the pieces still cover the samples
+    exactly and collide where one heightfield of them would, but for the cells around a ramp's end
+    that falls between samples, where the box keeps the true corner that the heightfield cuts."""
+    from linkforge.terrain.course import Block
+
+    spec = CourseSpec(blocks=(Block("flat", length=3.33), Block("rough_slope", length=5.55, rate=0.3, height=0.4),
+                              Block("slope", length=4.44, rate=0.37, height=0.5), Block("flat", length=2.0)),
+                      horizontal_scale=0.07, width=6.0, noise_cell=0.21, seed=3)
+    t = to_terrain(build_course(spec), direction)  # check_pieces runs in Terrain
+    m, d = _compiled(t)
+    m1, d1 = _compiled(Terrain(heights=t.heights, horizontal_scale=t.horizontal_scale, origin=t.origin))
+    rng = np.random.default_rng(1)
+    ex, ey = t.extent
+    diff = []
+    for _ in range(300):
+        x, y = t.origin[0] + rng.uniform(0.01, ex - 0.01), t.origin[1] + rng.uniform(0.01, ey - 0.01)
+        diff.append(abs(_ray_z(m, d, x, y)[0] - _ray_z(m1, d1, x, y)[0]))
+    diff = np.array(diff)
+    # a corner cut over one cell: at most (change of slope) x (cell) / 4 = 0.37 x 0.07 / 4 = 6.5 mm
+    assert diff.max() < 0.0065
+    assert np.mean(diff < 1e-6) > 0.9  # everywhere else the same surface
