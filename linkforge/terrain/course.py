@@ -1,4 +1,4 @@
-"""The paper's traverse course (Results, Fig. 4A-B) as a heightfield.
+"""The paper's traverse course (Results, Fig. 4A-B): heights on a grid, collided as boxes where planar.
 
 Four 6 m blocks along the walking direction (world +x): flat, flat, a smooth slope, a rough slope;
 uniform across the course (world y) except for the rough block's random surface.
@@ -12,6 +12,10 @@ the paper trained on). The smooth block: 2 m up to 0.5 m, a 2 m plateau, 2 m dow
 is "higher": 2.5 m up to 0.625 m (exactly the legged_gym rough slope at slope 0.25), a 1 m plateau,
 2.5 m down, plus uniform noise of +-0.05 m (legged_gym's rough-slope noise) on a 0.2 m grid,
 interpolated to the heightfield resolution. All of it is configurable through `CourseSpec`.
+
+The simulator gets the course as pieces (`course_pieces`, linkforge.terrain.pieces): one box per planar
+stretch (run-up, flat blocks, the smooth block's ramps and plateau, run-out) and a heightfield only
+over each rough block, so a foot on flat ground or a smooth ramp gets one contact wherever it lands.
 
 The course is a test terrain, held out from training: its rough surface is drawn from its own
 random stream (`course_rng`: the course seed together with a tag no training terrain uses), so no

@@ -2,7 +2,8 @@
 
 A `Terrain` is a plain height array in metres (``heights[i, j]`` is the ground height at
 ``x = origin[0] + i * horizontal_scale``, ``y = origin[1] + j * horizontal_scale``) plus one spawn
-point per tile. The env turns it into a MuJoCo heightfield and samples heights around each robot
+point per tile. The env turns it into a MuJoCo heightfield (or, where the terrain lists `pieces`,
+boxes where it is planar and heightfields where it is rough) and samples heights around each robot
 from the same array, so what the policy perceives is what the simulator collides with.
 
 Anyone can build a Terrain by hand and pass it to the env; the generators in this package
