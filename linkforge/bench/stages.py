@@ -124,27 +124,29 @@ def run_stages(root: Path, stages: list[Stage], force: bool = False,
                 sp.unlink()  # an interrupted rerun must not leave the old stamp claiming success
             todo.append((s, ih))
         if len(todo) > 1:
-            walls = _run_processes([s for s, _ in todo], jobs)
+            spans = _run_processes([s for s, _ in todo], jobs)
         else:
-            walls = []
+            spans = []
             for s, _ in todo:
                 t0 = time.time()
                 s.run()
-                walls.append(time.time() - t0)
-        for (s, ih), wall in zip(todo, walls, strict=True):
-            done.append(_finish(root, s, ih, wall))
+                spans.append((t0, time.time()))
+        for (s, ih), span in zip(todo, spans, strict=True):
+            done.append(_finish(root, s, ih, span))
     return done
 
 
-def _finish(root: Path, st: Stage, ih: str, wall: float) -> dict:
+def _finish(root: Path, st: Stage, ih: str, span: tuple[float, float]) -> dict:
+    """Check the stage's outputs and write its stamp; span: when it started and ended (unix time)."""
     missing = [p for p in st.outputs if not (root / p).exists()]
     if missing:
         raise StudyError(f"stage {st.name} finished without writing {', '.join(missing)}")
     files = {str(p): sha256_file(root / p) for p in files_of(root, st.outputs)}
-    now = time.time()
+    wall = span[1] - span[0]
     write_atomic(stamp_path(root, st.name), json.dumps({"stage": st.name, "inputs": ih, "files": files, "wall_s": wall,
-                                                        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-                                                        "span_unix": [now - wall, now]}, indent=2) + "\n")
+                                                        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z",
+                                                                                  time.localtime(span[1])),
+                                                        "ran_unix": list(span)}, indent=2) + "\n")
     return {"stage": st.name, "status": "ran", "wall_s": wall}
 
 
@@ -153,13 +155,13 @@ def _call(fn_args, threads: int) -> None:
     fn(*args, threads=threads)
 
 
-def _run_processes(stages: list[Stage], jobs: int) -> list[float]:
-    """Each stage's child in a fresh (spawned) process, `jobs` at a time; their wall times. A stage
+def _run_processes(stages: list[Stage], jobs: int) -> list[tuple[float, float]]:
+    """Each stage's child in a fresh (spawned) process, `jobs` at a time; when each started and ended. A stage
     whose process fails stops the rest and raises StudyError (their stamps stay unwritten)."""
     import multiprocessing
 
     ctx = multiprocessing.get_context("spawn")  # a fresh interpreter: no forked torch or MuJoCo threads
-    pending, running, walls = list(enumerate(stages)), {}, [0.0] * len(stages)
+    pending, running, spans = list(enumerate(stages)), {}, [(0.0, 0.0)] * len(stages)
     failed = None
     while (pending and failed is None) or running:
         while pending and failed is None and len(running) < jobs:
@@ -174,11 +176,11 @@ def _run_processes(stages: list[Stage], jobs: int) -> list[float]:
                 continue
             p.join()
             del running[k]
-            walls[k] = time.time() - t0
+            spans[k] = (t0, time.time())
             if p.exitcode != 0 and failed is None:
                 failed = (stages[k].name, p.exitcode)
                 for q, _ in running.values():
                     q.terminate()
     if failed is not None:
         raise StudyError(f"stage {failed[0]} failed in its process (exit code {failed[1]}): see its messages above")
-    return walls
+    return spans

@@ -363,9 +363,10 @@ def _concurrency_note(root: Path, cfg: dict) -> str:
     spans = []
     for limb in cfg["limbs"]:
         d = read_json_or_none(stamp_path(root, f"train/{limb}")) or {}
-        if isinstance(d.get("span_unix"), list) and len(d["span_unix"]) == 2:
-            spans.append(tuple(float(x) for x in d["span_unix"]))
-    most = max((sum(a < e and s < b for s, e in spans) for a, b in spans), default=0)
+        if isinstance(d.get("ran_unix"), list) and len(d["ran_unix"]) == 2:
+            spans.append(tuple(float(x) for x in d["ran_unix"]))
+    # the most running at one moment: at each start, the spans that began by then and had not ended
+    most = max((sum(s <= a < e for s, e in spans) for a, _ in spans), default=0)
     if most > 1:
         return f" Up to {most} trainings ran at once (`jobs` = {cfg.get('jobs', 1)}), each in its own process."
     return " The trainings ran one after another." if len(spans) > 1 else ""

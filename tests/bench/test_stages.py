@@ -113,3 +113,23 @@ def test_a_failing_process_stops_the_group_without_a_stamp(tmp_path):
     with pytest.raises(StudyError, match="failed in its process"):
         run_stages(tmp_path, st, jobs=2)
     assert not stamp_path(tmp_path, "a").exists() and not stamp_path(tmp_path, "b").exists()
+
+
+def _write(root: str, name: str, threads: int) -> None:
+    from pathlib import Path
+
+    (Path(root) / f"{name}.txt").write_text("done\n")
+
+
+def test_each_stamp_records_when_its_own_process_ran(tmp_path):
+    """Three stages of a group, two at a time: the third starts only when a slot is free, and each stamp
+    says when its own process started and ended (not when the group ended)."""
+    def stage(name, child):
+        return Stage(name, lambda: {"s": name}, [f"{name}.txt"], lambda: None, group="g", child=child)
+
+    st = [stage("a", (_meet, (str(tmp_path), "a", "b"))), stage("b", (_meet, (str(tmp_path), "b", "a"))),
+          stage("c", (_write, (str(tmp_path), "c")))]
+    run_stages(tmp_path, st, jobs=2)
+    ran = {n: json.loads(stamp_path(tmp_path, n).read_text())["ran_unix"] for n in "abc"}
+    assert all(t0 < t1 for t0, t1 in ran.values())
+    assert ran["c"][0] >= min(ran["a"][1], ran["b"][1])  # it waited for a free slot, and a, b ended before
