@@ -57,10 +57,9 @@ class Stage:
     inputs: Callable[[], object]
     outputs: list[str]
     run: Callable[[], None]
-    # Stages next to each other with the same group may run at once (run_stages' jobs): each then runs
+    # Stages next to each other that have a child may run at once (run_stages' jobs): each then runs
     # child = (function, args), both picklable, in its own process as function(*args, threads=T); it must
-    # do what run() does, on T threads (1 while another stage of the group runs, 0 = all when it is alone).
-    group: str = ""
+    # do what run() does, on T threads (1 while another such stage runs, 0 = all when it is alone).
     child: tuple | None = None
 
 
@@ -94,7 +93,7 @@ def up_to_date(root: Path, stage: Stage, inputs_hash: str) -> tuple[bool, str]:
 def run_stages(root: Path, stages: list[Stage], force: bool = False,
                progress: Callable[[str], None] | None = None, jobs: int = 1) -> list[dict]:
     """Run each stage that is not up to date, in order; returns what happened to each. jobs > 1: stages
-    next to each other in one group run up to `jobs` at a time, each in its own process."""
+    next to each other that have a child run up to `jobs` at a time, each in its own process."""
     root = Path(root)
     say = progress or log.info
     names = [s.name for s in stages]
@@ -105,10 +104,9 @@ def run_stages(root: Path, stages: list[Stage], force: bool = False,
     while i < len(stages):
         st = stages[i]
         batch = [st]
-        if jobs > 1 and st.group and st.child is not None:
-            while i + len(batch) < len(stages) and stages[i + len(batch)].group == st.group \
-                    and stages[i + len(batch)].child is not None:
-                batch.append(stages[i + len(batch)])
+        while jobs > 1 and st.child is not None and i + len(batch) < len(stages) \
+                and stages[i + len(batch)].child is not None:
+            batch.append(stages[i + len(batch)])
         i += len(batch)
         todo = []
         for s in batch:

@@ -29,7 +29,7 @@ from pathlib import Path
 import tomllib
 
 from linkforge.bench.errors import BenchError
-from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages, stamp_path
+from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
 from linkforge.bench.steering import HEADING_GAIN
 from linkforge.export.writer import read_json_or_none, write_atomic
 from linkforge.terrain.course import COURSE_SEED
@@ -262,7 +262,7 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
               overrides=over, callback=cb, cache_dir=root / "cache", init_from=None if resume else init)
 
     child = (_train_in_process, (str(root), cfg, limb, fresh))
-    return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run, group="train", child=child)
+    return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run, child=child)
 
 
 def _train_in_process(root: str, cfg: dict, limb: str, fresh: bool, threads: int = 1) -> None:
@@ -358,29 +358,30 @@ def stages_for(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
     return st
 
 
-def _concurrency_note(root: Path, cfg: dict) -> str:
+def _stamps(root: Path) -> dict[str, dict]:
+    """Every readable stage stamp of the study, by stage name."""
+    out = {}
+    for f in sorted((root / ".stamps").glob("*.json")):
+        try:
+            d = json.loads(f.read_text())
+            out[d["stage"]] = d
+        except (OSError, ValueError, KeyError):
+            continue
+    return out
+
+
+def _concurrency_note(stamps: dict[str, dict], cfg: dict) -> str:
     """Whether the training stages' last runs overlapped in time (the spans their stamps record)."""
     spans = []
     for limb in cfg["limbs"]:
-        d = read_json_or_none(stamp_path(root, f"train/{limb}")) or {}
-        if isinstance(d.get("ran_unix"), list) and len(d["ran_unix"]) == 2:
-            spans.append(tuple(float(x) for x in d["ran_unix"]))
+        ran = stamps.get(f"train/{limb}", {}).get("ran_unix")
+        if isinstance(ran, list) and len(ran) == 2:
+            spans.append((float(ran[0]), float(ran[1])))
     # the most running at one moment: at each start, the spans that began by then and had not ended
     most = max((sum(s <= a < e for s, e in spans) for a, _ in spans), default=0)
     if most > 1:
         return f" Up to {most} trainings ran at once (`jobs` = {cfg.get('jobs', 1)}), each in its own process."
     return " The trainings ran one after another." if len(spans) > 1 else ""
-
-
-def _stamp_walls(root: Path) -> dict[str, float]:
-    out = {}
-    for f in sorted((root / ".stamps").glob("*.json")):
-        try:
-            d = json.loads(f.read_text())
-            out[d["stage"]] = float(d.get("wall_s", 0.0))
-        except (OSError, ValueError, KeyError):
-            continue
-    return out
 
 
 def _training_table(root: Path, cfg: dict) -> list[str]:
@@ -440,7 +441,8 @@ def render_study(root: Path, cfg: dict) -> str:
     from linkforge.terrain import get as get_terrain
 
     t = cfg["train"]
-    walls = _stamp_walls(root)
+    stamps = _stamps(root)
+    walls = {k: float(d.get("wall_s", 0.0)) for k, d in stamps.items()}
     lines = ["# linkforge study", "",
              f"Preset `{cfg['preset']}`, limbs {', '.join(cfg['limbs'])}, seed {cfg['seed']}. Training: "
              f"{t['iterations']} PPO iterations x {t['envs']} robots x 24 steps per limb on terrain "
@@ -449,7 +451,7 @@ def render_study(root: Path, cfg: dict) -> str:
              + (f"starting from the policies `{t['init_from']}`"
                 + (" (examples/policies/<limb>, trained on flat ground)" if t["init_from"] == "shipped" else "")
                 if t.get("init_from") else "from scratch") + "."
-             + _concurrency_note(root, cfg), "",
+             + _concurrency_note(stamps, cfg), "",
              "| stage | wall time of its last run (s) |", "|---|---|"]
     for k, v in walls.items():
         lines.append(f"| {k} | {v:.0f} |")

@@ -90,7 +90,7 @@ def test_a_group_runs_at_once_in_separate_processes(tmp_path):
     import os
 
     def stage(me, other):
-        return Stage(me, lambda: {"s": me}, [f"{me}.txt"], lambda: None, group="g",
+        return Stage(me, lambda: {"s": me}, [f"{me}.txt"], lambda: None,
                      child=(_meet, (str(tmp_path), me, other)))
 
     done = run_stages(tmp_path, [stage("a", "b"), stage("b", "a")], jobs=2)
@@ -109,7 +109,7 @@ def _fail(threads: int) -> None:
 
 
 def test_a_failing_process_stops_the_group_without_a_stamp(tmp_path):
-    st = [Stage(n, lambda: {}, [f"{n}.txt"], lambda: None, group="g", child=(_fail, ())) for n in ("a", "b")]
+    st = [Stage(n, lambda: {}, [f"{n}.txt"], lambda: None, child=(_fail, ())) for n in ("a", "b")]
     with pytest.raises(StudyError, match="failed in its process"):
         run_stages(tmp_path, st, jobs=2)
     assert not stamp_path(tmp_path, "a").exists() and not stamp_path(tmp_path, "b").exists()
@@ -125,7 +125,7 @@ def test_each_stamp_records_when_its_own_process_ran(tmp_path):
     """Three stages of a group, two at a time: the third starts only when a slot is free, and each stamp
     says when its own process started and ended (not when the group ended)."""
     def stage(name, child):
-        return Stage(name, lambda: {"s": name}, [f"{name}.txt"], lambda: None, group="g", child=child)
+        return Stage(name, lambda: {"s": name}, [f"{name}.txt"], lambda: None, child=child)
 
     st = [stage("a", (_meet, (str(tmp_path), "a", "b"))), stage("b", (_meet, (str(tmp_path), "b", "a"))),
           stage("c", (_write, (str(tmp_path), "c")))]
