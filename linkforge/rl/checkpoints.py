@@ -17,21 +17,29 @@ class RunError(LinkforgeError):
 
 
 def atomic_torch_save(obj, path: Path) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    torch.save(obj, tmp)
-    with open(tmp, "rb") as fh:
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
+    def write(tmp: Path) -> None:
+        torch.save(obj, tmp)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+
+    _atomic(Path(path), write)
 
 
 def atomic_write_text(path: Path, text: str) -> None:
-    path = Path(path)
+    _atomic(Path(path), lambda tmp: tmp.write_text(text))
+
+
+def _atomic(path: Path, write) -> None:
+    """write(tmp) into a temporary file beside `path`, then rename it into place; an exception on the way
+    (a SIGTERM, which the CLI raises in the main thread, or a full disk) removes the temporary file."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def latest_checkpoint(run_dir: Path) -> Path | None:
