@@ -151,8 +151,8 @@ def train(ctx, design_path, limb, type_, a, b, alpha, beta, branch, preset, whee
     The robot is named one way: --design PATH (a `linkforge build` directory, its design.json, or a run), the
     design flags of `linkforge build` (--type --a --b --alpha --beta --branch --preset --wheel --motor), or
     --limb (a preset); none of them: the bennett preset, or with --resume the run's own robot. The run records
-    its design (config.json env.design, design.json) and the robot.xml trained on (robot.sha256); play,
-    export-policy and the benchmarks rebuild that robot.
+    its design (config.json env.design, design.json) and the robot.xml trained on (robot.sha256, and its
+    fingerprint env.robot_fingerprint); play, export-policy and the benchmarks rebuild that robot and compare.
 
     \b
     Example:

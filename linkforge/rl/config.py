@@ -257,7 +257,7 @@ def read_config_file(f: Path, _seen: tuple[Path, ...] = ()) -> dict:
 
 # keys a run adds to its config.json (never set by a user's TOML)
 # env.design: the robot trained (RobotDesign.to_dict()), checked against the design schema where it is read
-RUN_KEYS = {"env": {"init_from": "", "robot_sha256": "", "design": None}}
+RUN_KEYS = {"env": {"init_from": "", "robot_sha256": "", "robot_fingerprint": None, "design": None}}
 MAX_ENVS = 65536  # robots stepped together: 2**16 (the paper's GPU runs use 4096)
 MAX_SEED = 2**32 - 1  # numpy's legacy seeding range, which torch and the terrain generators accept
 MAX_ITERATIONS = 10**7

@@ -123,11 +123,19 @@ def make_eval_env(env_cfg: dict, num_envs: int = 1, command=(0.8, 0.0, 0.0), ter
 
 
 def model_matches_policy(env, env_cfg: dict) -> bool | None:
-    """Whether `env` simulates the robot.xml the policy was trained on (its sha256, recorded by the rl
-    runner); warns when not; None when the policy does not record it."""
+    """Whether `env` simulates the robot the policy was trained on; warns when not; None when the policy
+    records nothing. Compared by the model's fingerprint (linkforge.export.fingerprint: a build on another
+    CPU is the same robot), or, for a policy that records only the sha256 of its robot.xml, byte for byte."""
+    from linkforge.export.fingerprint import fingerprint_differences, model_fingerprint
     from linkforge.export.writer import sha256_file
 
-    want = env_cfg["env"].get("robot_sha256")
+    want_fp, want = env_cfg["env"].get("robot_fingerprint"), env_cfg["env"].get("robot_sha256")
+    if want_fp:
+        diffs = fingerprint_differences(want_fp, model_fingerprint(env.robot_xml))
+        if diffs:
+            log.warning("robot model %s differs from the one this policy was trained on: %s", env.robot_xml,
+                        "; ".join(diffs[:3]))
+        return not diffs
     if not want:
         return None
     same = sha256_file(Path(env.robot_xml)) == want

@@ -272,10 +272,17 @@ def train(limb: str | None = "bennett", model: str = "closed", terrain: str = "f
     # a kill while writing leaves model_N.pt.tmp<pid> (or config.json.tmp<pid>); the complete files stay
     for stale in [*out.glob("*.tmp[0-9]*"), *(out / "checkpoints").glob("model_*.pt.tmp[0-9]*")]:
         stale.unlink(missing_ok=True)
+    from linkforge.export.fingerprint import fingerprint_differences, model_fingerprint
+
     sha = _record_robot(env, out, design_of_env(cfg["env"]))
+    fingerprint = model_fingerprint(env.robot_xml)  # the robot, as play and the benchmarks compare it
     if not resume:
         cfg["env"]["robot_sha256"] = sha
+        cfg["env"]["robot_fingerprint"] = fingerprint
         atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
+    elif cfg["env"].get("robot_fingerprint") and fingerprint_differences(cfg["env"]["robot_fingerprint"], fingerprint):
+        log.warning("the robot model changed since this run started (%s: %s): resuming on the new one", env.robot_xml,
+                    fingerprint_differences(cfg["env"]["robot_fingerprint"], fingerprint)[0])
     dev = cfg["env"]["device"] if cfg["env"]["backend"] == "warp" else device
     trainer = Trainer(env, cfg, out, device=dev)
     if resume:
@@ -301,9 +308,9 @@ def train(limb: str | None = "bennett", model: str = "closed", terrain: str = "f
 
 
 def _record_robot(env, out: Path, design) -> str:
-    """Keep the design (design.json, as `linkforge build` writes it) and the robot.xml the run trains on (and its
-    sha256) next to the checkpoints: the exporter may change later, and `play` warns when the current build differs
-    from the trained one."""
+    """Keep the design (design.json, as `linkforge build` writes it) and the robot.xml the run trains on (and the
+    sha256 of its bytes) next to the checkpoints: the exporter may change later. What `play` and the benchmarks
+    compare is the model's fingerprint in config.json (linkforge.export.fingerprint)."""
     import hashlib
     import shutil
 
@@ -317,6 +324,4 @@ def _record_robot(env, out: Path, design) -> str:
     if not rec.exists():
         shutil.copyfile(src, rec)
         atomic_write_text(Path(out) / "robot.sha256", sha + "\n")
-    elif (Path(out) / "robot.sha256").exists() and (Path(out) / "robot.sha256").read_text().strip() != sha:
-        log.warning("the robot model changed since this run started (%s): resuming on the new one", src)
     return sha

@@ -1,13 +1,13 @@
 """The shipped flat-terrain policies load with load_policy, were trained on the robot that today's
-build writes, and walk it: at a 0.8 m/s command, at least 0.6 m/s (the time-to-walk bar) with no falls."""
+build writes (its fingerprint: the bytes of robot.xml differ between CPUs), and walk it: at a 0.8 m/s
+command, at least 0.6 m/s (the time-to-walk bar) with no falls."""
 
-import hashlib
 import json
-from pathlib import Path
 
 import pytest
 import torch
 
+from linkforge.export.fingerprint import fingerprint_differences, model_fingerprint
 from linkforge.rl.evaluate import evaluate
 from linkforge.rl.policy import load_policy, make_eval_env
 from tests.conftest import ROOT
@@ -30,9 +30,9 @@ def test_shipped_policy_plays(limb, robot_cache):
             obs, rew, dones, _ = env.step(policy(obs))
         assert torch.isfinite(obs["policy"]).all() and torch.isfinite(env.base_pos).all()
         assert env.unstable_count == 0
-        # a change to the builder that changes robot.xml must come with retrained policies
-        today = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
-        assert (folder / "robot.sha256").read_text().strip() == today == cfg["env"]["robot_sha256"]
+        # a change to the builder that changes the robot must come with retrained policies
+        assert fingerprint_differences(cfg["env"]["robot_fingerprint"], model_fingerprint(env.robot_xml)) == []
+        assert (folder / "robot.sha256").read_text().strip() == cfg["env"]["robot_sha256"]
         env.reset()
         r = evaluate(policy, env, seconds=5.0, warmup_s=2.0)
         assert r["mean_forward_speed"] >= 0.6 and r["falls"] == 0, r
@@ -49,8 +49,8 @@ def test_shipped_wheel_leg_policy_rolls(robot_cache):
     env = make_eval_env(cfg, num_envs=4, command=(0.6, 0.0, 0.0), terrain="flat", cache_dir=robot_cache)
     try:
         assert env.num_actions == 16
-        today = hashlib.sha256(Path(env.robot_xml).read_bytes()).hexdigest()
-        assert (folder / "robot.sha256").read_text().strip() == today
+        assert fingerprint_differences(cfg["env"]["robot_fingerprint"], model_fingerprint(env.robot_xml)) == []
+        assert (folder / "robot.sha256").read_text().strip() == cfg["env"]["robot_sha256"]
         r = evaluate(policy, env, seconds=4.0, warmup_s=1.0)
         assert r["mean_forward_speed"] >= 0.3 and r["falls"] == 0, r
     finally:

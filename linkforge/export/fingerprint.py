@@ -1,0 +1,76 @@
+"""Which robot a model file describes, compared with a tolerance instead of byte for byte.
+
+A trained policy records the robot it was trained on, and `play`, the benchmarks and the shipped
+policies' test compare today's build with it. The bytes of robot.xml are not a machine-independent
+record: numpy's trigonometric kernels differ in the last bit between CPUs (on x86 its AVX-512
+kernels are not its AVX2 ones), and the mesher amplifies that (a link's mass from its printed mesh
+moves by ~1e-5 relative, a fitted collision box may come out turned by 180 degrees about one of its
+axes, which is the same box). So the record is a fingerprint of the compiled MuJoCo model: counts,
+masses, principal inertias, body and inertial frames' positions, joint axes and ranges, geom sizes
+(sorted, so a box's equivalent orientations agree), actuator gears and limits and the loop-closure
+data, compared at a relative tolerance of `RTOL` (1e-3: a link 0.1% heavier, a part 0.1 mm off on a
+10 cm link, is another robot; 1e-5 is not).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+RTOL = 1e-3
+ATOL = 1e-6  # m, kg, rad: below this a quantity counts as zero
+ATOL_INERTIA = 1e-10  # kg m^2 (a 5 g ball toe: 4.5e-7)
+COUNTS = ("nbody", "njnt", "ngeom", "nu", "neq", "nq", "nv")
+
+
+def _arrays(m) -> dict[str, np.ndarray]:
+    return {
+        "body_mass": m.body_mass,
+        "body_inertia": np.sort(m.body_inertia, axis=1),
+        "body_pos": m.body_pos,
+        "body_ipos": m.body_ipos,
+        "jnt_axis": m.jnt_axis,
+        "jnt_range": m.jnt_range,
+        "geom_size": np.sort(m.geom_size, axis=1),
+        "geom_pos": m.geom_pos,
+        "actuator_gear": m.actuator_gear[:, :1],
+        "actuator_forcerange": m.actuator_forcerange,
+        "actuator_ctrlrange": m.actuator_ctrlrange,
+        "eq_data": m.eq_data,
+        "opt_timestep": np.array([m.opt.timestep]),
+    }
+
+
+def model_fingerprint(xml_path) -> dict:
+    """The fingerprint of a MuJoCo model file (JSON-able: counts and nested lists of floats)."""
+    import mujoco
+
+    m = mujoco.MjModel.from_xml_path(str(Path(xml_path)))
+    out: dict = {k: int(getattr(m, k)) for k in COUNTS}
+    out.update({k: np.asarray(v, float).tolist() for k, v in _arrays(m).items()})
+    return out
+
+
+def fingerprint_differences(a: dict, b: dict) -> list[str]:
+    """What differs between two fingerprints beyond the tolerance (empty: the same robot)."""
+    diffs = [f"{k} {a.get(k)} != {b.get(k)}" for k in COUNTS if a.get(k) != b.get(k)]
+    if diffs:
+        return diffs
+    for k in sorted(set(a) - set(COUNTS) | set(b) - set(COUNTS)):
+        if k not in a or k not in b:
+            diffs.append(f"{k} recorded on one side only")
+            continue
+        x, y = np.asarray(a[k], float), np.asarray(b[k], float)
+        if x.shape != y.shape:
+            diffs.append(f"{k} shape {x.shape} != {y.shape}")
+            continue
+        bad = ~np.isclose(x, y, rtol=RTOL, atol=ATOL_INERTIA if k == "body_inertia" else ATOL)
+        if bad.any():
+            i = np.unravel_index(int(np.argmax(bad)), x.shape)
+            diffs.append(f"{k}{list(i)} {x[i]:.6g} != {y[i]:.6g} ({int(bad.sum())} entries)")
+    return diffs
+
+
+def same_robot(a: dict, b: dict) -> bool:
+    return not fingerprint_differences(a, b)

@@ -1,0 +1,50 @@
+"""linkforge.export.fingerprint: a trained policy's record of its robot holds for the same robot built on
+another CPU (numpy's trig kernels differ in the last bit between CPUs, and the mesher amplifies that:
+robot.xml's bytes differ) and fails for a robot that changed."""
+
+import hashlib
+
+import numpy as np
+
+from linkforge.build import build
+from linkforge.design import for_limb
+from linkforge.export.fingerprint import fingerprint_differences, model_fingerprint
+
+
+def _other_cpu(fn, rng):
+    """numpy's trig function, off by one unit in the last place where the result is not exact (0 or +-1),
+    up or down at random: what another CPU's kernel may return."""
+
+    def f(x, *a, **k):
+        y = np.asarray(fn(x, *a, **k))
+        exact = (y == 0) | (np.abs(y) == 1)
+        z = np.where(exact, y, np.nextafter(y, np.where(rng.random(y.shape) < 0.5, np.inf, -np.inf)))
+        return z if z.shape else z[()]
+
+    return f
+
+
+def test_the_same_robot_built_on_another_cpu_has_the_same_fingerprint(tmp_path, monkeypatch):
+    design = for_limb("bennett")  # the paper's twisted limb: its geometry is all trig
+    build(design, tmp_path / "a", formats="mjcf")
+    rng = np.random.default_rng(0)
+    for name in ("sin", "cos", "tan", "arctan2", "arccos", "arcsin"):
+        monkeypatch.setattr(np, name, _other_cpu(getattr(np, name), rng))
+    build(design, tmp_path / "b", formats="mjcf")
+    monkeypatch.undo()
+    a, b = tmp_path / "a/mjcf/robot.xml", tmp_path / "b/mjcf/robot.xml"
+    # the test means something only if the bytes moved, as they do between CPUs
+    assert hashlib.sha256(a.read_bytes()).digest() != hashlib.sha256(b.read_bytes()).digest()
+    assert fingerprint_differences(model_fingerprint(a), model_fingerprint(b)) == []
+
+
+def test_a_changed_robot_has_another_fingerprint(tmp_path):
+    build(for_limb("bennett"), tmp_path / "a", formats="mjcf")
+    a = model_fingerprint(tmp_path / "a/mjcf/robot.xml")
+    b = {k: v for k, v in a.items()}
+    b["body_mass"] = [m * 1.01 for m in a["body_mass"]]  # every part 1% heavier
+    assert any(d.startswith("body_mass") for d in fingerprint_differences(a, b))
+    c = dict(a, nbody=a["nbody"] + 1)
+    assert fingerprint_differences(a, c) == [f"nbody {a['nbody']} != {a['nbody'] + 1}"]
+    build(for_limb("spherical"), tmp_path / "s", formats="mjcf")
+    assert fingerprint_differences(a, model_fingerprint(tmp_path / "s/mjcf/robot.xml"))
