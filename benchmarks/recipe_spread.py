@@ -27,6 +27,8 @@ import time
 from pathlib import Path
 
 BIN = Path(sys.executable).parent
+ANGVEL = "[rewards.scales]\nang_vel_xy = -0.05"
+LOW_LR = "[train.algorithm]\nlearning_rate = 2.0e-4"
 CMD_MARGIN = "[commands]\nlin_vel_x = [-1.25, 1.25]\nlin_vel_y = [-1.25, 1.25]"
 # name: (training seed, TOML lines over the limb's config, what changes)
 VARIANTS = {
@@ -39,6 +41,10 @@ VARIANTS = {
     "rough_rising": (0, "[terrain]\nrough_noise = [0.02, 0.08]", "rough noise rising with the level, +-0.02 to +-0.08 m (was 0.05)"),
     "cmd_margin": (0, CMD_MARGIN, "commands vx, vy in [-1.25, 1.25] m/s (was [-1, 1]): the course's 1 m/s inside the range"),
     "cmd_margin_seed1": (1, CMD_MARGIN, "the same, training seed 1"),
+    "angvel": (0, ANGVEL, "roll / pitch rate penalty at legged_gym's -0.05 (was -0.02)"),
+    "angvel_seed1": (1, ANGVEL, "the same, training seed 1"),
+    "lr": (0, LOW_LR, "learning rate 2e-4 (was 5e-4)"),
+    "lr_seed1": (1, LOW_LR, "the same, training seed 1"),
 }
 COURSE_SEEDS = (7, 8)
 
