@@ -28,6 +28,7 @@ from pathlib import Path
 
 BIN = Path(sys.executable).parent
 ANGVEL = "[rewards.scales]\nang_vel_xy = -0.05"
+ENVS_1024 = "[env]\nnum_envs = 1024"
 LOW_LR = "[train.algorithm]\nlearning_rate = 2.0e-4"
 CMD_MARGIN = "[commands]\nlin_vel_x = [-1.25, 1.25]\nlin_vel_y = [-1.25, 1.25]"
 # name: (training seed, TOML lines over the limb's config, what changes)
@@ -45,6 +46,9 @@ VARIANTS = {
     "angvel_seed1": (1, ANGVEL, "the same, training seed 1"),
     "lr": (0, LOW_LR, "learning rate 2e-4 (was 5e-4)"),
     "lr_seed1": (1, LOW_LR, "the same, training seed 1"),
+    # at --iterations 200 these two cost what the study's 512 robots x 400 iterations cost
+    "envs1024": (0, ENVS_1024, "1024 robots per iteration (was 512): a PPO batch twice as large"),
+    "envs1024_seed1": (1, ENVS_1024, "the same, training seed 1"),
 }
 COURSE_SEEDS = (7, 8)
 

@@ -33,7 +33,8 @@ def test_each_variant_changes_only_its_knob(tmp_path, limb):
     margin = [".commands.lin_vel_x", ".commands.lin_vel_y"]
     expected |= {"cmd_margin": margin, "cmd_margin_seed1": margin}
     expected |= {"angvel": [".rewards.scales.ang_vel_xy"], "angvel_seed1": [".rewards.scales.ang_vel_xy"],
-                 "lr": [".train.algorithm.learning_rate"], "lr_seed1": [".train.algorithm.learning_rate"]}
+                 "lr": [".train.algorithm.learning_rate"], "lr_seed1": [".train.algorithm.learning_rate"],
+                 "envs1024": [".env.num_envs"], "envs1024_seed1": [".env.num_envs"]}
     for name, (seed, toml, _) in b.VARIANTS.items():
         f = tmp_path / f"{name}.toml"
         f.write_text(f'extends = "{limb}"\n{toml}\n')
