@@ -3,9 +3,10 @@
 A trained policy records the robot it was trained on, and `play`, the benchmarks and the shipped
 policies' test compare today's build with it. The bytes of robot.xml are not a machine-independent
 record: numpy's trigonometric kernels differ in the last bit between CPUs (on x86 its AVX-512
-kernels are not its AVX2 ones), and the mesher amplifies that (a link's mass from its printed mesh
-moves by ~1e-5 relative, a fitted collision box may come out turned by 180 degrees about one of its
-axes, which is the same box). So the record is a fingerprint of the compiled MuJoCo model: counts,
+kernels are not its AVX2 ones), and some numbers amplify it (a quaternion entry of 0 becomes 5e-9, a
+fitted collision box may come out turned by 180 degrees about one of its axes, which is the same box;
+until linkforge.mesh.solids.ceil_count, a bar's division count flipped and moved a link's mass by
+4e-5). So the record is a fingerprint of the compiled MuJoCo model: counts,
 masses, principal inertias, body and inertial frames' positions, joint axes and ranges, geom sizes
 (sorted, so a box's equivalent orientations agree), actuator gears and limits and the loop-closure
 data, compared at a relative tolerance of `RTOL` (1e-3: a link 0.1% heavier, a part 0.1 mm off on a

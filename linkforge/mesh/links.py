@@ -256,7 +256,7 @@ def _spherical_links(design: RobotDesign, axes: dict, st: PartSettings, home: di
             cuts += c
             ends.append(JointEnd(j, c0, u, span))
         # chord segments of the arc, for capsules
-        k = max(2, int(math.ceil(math.degrees(ang) / 30.0)))
+        k = max(2, S.ceil_count(math.degrees(ang) / 30.0))
         pts = [centre + r * (math.cos(t) * uA + math.sin(t) * S.unit(np.cross(n, uA))) for t in np.linspace(0, ang, k + 1)]
         segs = list(zip(pts[:-1], pts[1:], strict=True))
         foot = None

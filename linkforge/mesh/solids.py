@@ -71,6 +71,13 @@ def straight_bar(p0, p1, normal, width: float, thickness: float) -> mf.Manifold:
     return place(mf.Manifold.extrude(sec, L), T)
 
 
+def ceil_count(x: float) -> int:
+    """ceil(x) for a count of divisions, with a value within 1e-9 of an integer taken as that integer: a
+    length computed from the kinematics is exact in the last bit on one CPU and not on another (numpy's
+    trig kernels differ), and a 0.134 m bar in 2 mm steps must get 67 divisions on both, not 68 on one."""
+    return int(math.ceil(x - 1e-9 * max(1.0, abs(x))))
+
+
 def smoothstep(x):
     x = np.clip(x, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
@@ -90,7 +97,7 @@ def scissor_bar(p0, direction, normal0, length: float, twist: float, width: floa
     sec = rect(-width / 2, width / 2, offset - thickness / 2, offset + thickness / 2)
     if abs(twist) < 1e-12:
         return place(mf.Manifold.extrude(sec, length), T)
-    ndiv = max(4, int(math.ceil(length / step)))
+    ndiv = max(4, ceil_count(length / step))
     bar = mf.Manifold.extrude(sec, length, n_divisions=ndiv)
     ramp = max(length - flat0 - flat1, 1e-9)
 
@@ -111,7 +118,7 @@ def arc_bar(centre, axis, start, angle: float, radius: float, width: float, thic
     `angle` (rad, right-handed), centred at `radius`, thickness radial, width along the axis."""
     T = pose(centre, start, axis)
     sec = rect(radius - thickness / 2, radius + thickness / 2, -width / 2, width / 2)
-    n = max(2, int(math.ceil(segments * abs(angle) / (2 * math.pi))))
+    n = max(2, ceil_count(segments * abs(angle) / (2 * math.pi)))
     m = mf.Manifold.revolve(sec, circular_segments=int(round(n * 2 * math.pi / abs(angle))),
                             revolve_degrees=math.degrees(abs(angle)))
     # revolve makes Y of the section the Z axis: section (X radius, Y height) -> 3D (r, ., Y)
