@@ -225,12 +225,14 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
     init = init_source(tcfg, limb)
 
     def inputs():
+        from linkforge.export.fingerprint import fingerprint_key, model_fingerprint
         from linkforge.export.writer import sha256_file
         from linkforge.rl.warmstart import weights_file
 
         return {"train": {k: v for k, v in tcfg.items() if k != "limb"},
                 "limb_overrides": tcfg.get("limb", {}).get(limb, {}), "seed": cfg["seed"],
-                "build": hash_outputs(root, [build_name]),
+                # the robot, not the bytes of its build: a study resumed on another CPU keeps its trainings
+                "robot": fingerprint_key(model_fingerprint(root / build_name / "mjcf" / "robot.xml")),
                 "init_from": sha256_file(weights_file(init)) if init is not None else None}
 
     def run():

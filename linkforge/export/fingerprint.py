@@ -75,3 +75,19 @@ def fingerprint_differences(a: dict, b: dict) -> list[str]:
 
 def same_robot(a: dict, b: dict) -> bool:
     return not fingerprint_differences(a, b)
+
+
+def fingerprint_key(fp: dict) -> str:
+    """A hash of the fingerprint at 4 significant digits (every |x| below the tolerance's floor as 0), for
+    what needs equality rather than a tolerance (a study stage's inputs): a build on another CPU gives the
+    same key unless a number sits on a rounding boundary to within its last bits."""
+    import hashlib
+    import json
+
+    def r(k, v):
+        a = np.asarray(v, float)
+        a = np.where(np.abs(a) < (ATOL_INERTIA if k == "body_inertia" else ATOL), 0.0, a)
+        return [float(f"{x:.3e}") for x in a.ravel()] + [list(a.shape)]
+
+    doc = {k: (v if k in COUNTS else r(k, v)) for k, v in sorted(fp.items())}
+    return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()

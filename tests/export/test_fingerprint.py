@@ -8,7 +8,7 @@ import numpy as np
 
 from linkforge.build import build
 from linkforge.design import for_limb
-from linkforge.export.fingerprint import fingerprint_differences, model_fingerprint
+from linkforge.export.fingerprint import fingerprint_differences, fingerprint_key, model_fingerprint
 
 
 def _other_cpu(fn, rng):
@@ -36,6 +36,8 @@ def test_the_same_robot_built_on_another_cpu_has_the_same_fingerprint(tmp_path, 
     # the test means something only if the bytes moved, as they do between CPUs
     assert hashlib.sha256(a.read_bytes()).digest() != hashlib.sha256(b.read_bytes()).digest()
     assert fingerprint_differences(model_fingerprint(a), model_fingerprint(b)) == []
+    # what a study's training stage takes as its robot input: the same key, so a resumed study keeps its runs
+    assert fingerprint_key(model_fingerprint(a)) == fingerprint_key(model_fingerprint(b))
 
 
 def test_a_changed_robot_has_another_fingerprint(tmp_path):
@@ -44,6 +46,7 @@ def test_a_changed_robot_has_another_fingerprint(tmp_path):
     b = {k: v for k, v in a.items()}
     b["body_mass"] = [m * 1.01 for m in a["body_mass"]]  # every part 1% heavier
     assert any(d.startswith("body_mass") for d in fingerprint_differences(a, b))
+    assert fingerprint_key(a) != fingerprint_key(b)
     c = dict(a, nbody=a["nbody"] + 1)
     assert fingerprint_differences(a, c) == [f"nbody {a['nbody']} != {a['nbody'] + 1}"]
     build(for_limb("spherical"), tmp_path / "s", formats="mjcf")
