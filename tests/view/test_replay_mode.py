@@ -32,7 +32,8 @@ def test_replay_walks_and_follows_the_command(session_of, new_page):
     # Command backwards from the page: the env's command follows, and so does the robot.
     page.set_number("vx (m/s)", -0.6)
     assert wait_for(lambda: v.command()[0] == -0.6, 10)
-    assert float(v.env.commands.commands[0, 0]) == pytest.approx(-0.6)
+    # the slider's value arrives before its callback has set the env's command (seen on a loaded machine)
+    assert wait_for(lambda: abs(float(v.env.commands.commands[0, 0]) + 0.6) < 1e-6, 10)
     t1, p1 = v.sim_time, v.base_position()
     assert wait_for(lambda: v.sim_time - t1 >= 3.0, 60)
     p2 = v.base_position()
