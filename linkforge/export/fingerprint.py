@@ -25,6 +25,10 @@ ATOL_INERTIA = 1e-10  # kg m^2 (a 5 g ball toe: 4.5e-7)
 COUNTS = ("nbody", "njnt", "ngeom", "nu", "neq", "nq", "nv")
 
 
+def _atol(key: str) -> float:
+    return ATOL_INERTIA if key == "body_inertia" else ATOL
+
+
 def _arrays(m) -> dict[str, np.ndarray]:
     return {
         "body_mass": m.body_mass,
@@ -66,15 +70,11 @@ def fingerprint_differences(a: dict, b: dict) -> list[str]:
         if x.shape != y.shape:
             diffs.append(f"{k} shape {x.shape} != {y.shape}")
             continue
-        bad = ~np.isclose(x, y, rtol=RTOL, atol=ATOL_INERTIA if k == "body_inertia" else ATOL)
+        bad = ~np.isclose(x, y, rtol=RTOL, atol=_atol(k))
         if bad.any():
             i = np.unravel_index(int(np.argmax(bad)), x.shape)
             diffs.append(f"{k}{list(i)} {x[i]:.6g} != {y[i]:.6g} ({int(bad.sum())} entries)")
     return diffs
-
-
-def same_robot(a: dict, b: dict) -> bool:
-    return not fingerprint_differences(a, b)
 
 
 def fingerprint_key(fp: dict) -> str:
@@ -86,7 +86,7 @@ def fingerprint_key(fp: dict) -> str:
 
     def r(k, v):
         a = np.asarray(v, float)
-        a = np.where(np.abs(a) < (ATOL_INERTIA if k == "body_inertia" else ATOL), 0.0, a)
+        a = np.where(np.abs(a) < _atol(k), 0.0, a)
         return [float(f"{x:.3e}") for x in a.ravel()] + [list(a.shape)]
 
     doc = {k: (v if k in COUNTS else r(k, v)) for k, v in sorted(fp.items())}

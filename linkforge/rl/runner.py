@@ -280,9 +280,11 @@ def train(limb: str | None = "bennett", model: str = "closed", terrain: str = "f
         cfg["env"]["robot_sha256"] = sha
         cfg["env"]["robot_fingerprint"] = fingerprint
         atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
-    elif cfg["env"].get("robot_fingerprint") and fingerprint_differences(cfg["env"]["robot_fingerprint"], fingerprint):
-        log.warning("the robot model changed since this run started (%s: %s): resuming on the new one", env.robot_xml,
-                    fingerprint_differences(cfg["env"]["robot_fingerprint"], fingerprint)[0])
+    elif cfg["env"].get("robot_fingerprint"):
+        diffs = fingerprint_differences(cfg["env"]["robot_fingerprint"], fingerprint)
+        if diffs:
+            log.warning("the robot model changed since this run started (%s: %s): resuming on the new one",
+                        env.robot_xml, diffs[0])
     dev = cfg["env"]["device"] if cfg["env"]["backend"] == "warp" else device
     trainer = Trainer(env, cfg, out, device=dev)
     if resume:

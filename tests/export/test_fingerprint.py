@@ -1,6 +1,6 @@
 """linkforge.export.fingerprint: a trained policy's record of its robot holds for the same robot built on
-another CPU (numpy's trig kernels differ in the last bit between CPUs, and the mesher amplifies that:
-robot.xml's bytes differ) and fails for a robot that changed."""
+another CPU (numpy's trig kernels differ in the last bit between CPUs: robot.xml's bytes differ) and
+fails for a robot that changed."""
 
 import hashlib
 
@@ -9,19 +9,7 @@ import numpy as np
 from linkforge.build import build
 from linkforge.design import for_limb
 from linkforge.export.fingerprint import fingerprint_differences, fingerprint_key, model_fingerprint
-
-
-def _other_cpu(fn, rng):
-    """numpy's trig function, off by one unit in the last place where the result is not exact (0 or +-1),
-    up or down at random: what another CPU's kernel may return."""
-
-    def f(x, *a, **k):
-        y = np.asarray(fn(x, *a, **k))
-        exact = (y == 0) | (np.abs(y) == 1)
-        z = np.where(exact, y, np.nextafter(y, np.where(rng.random(y.shape) < 0.5, np.inf, -np.inf)))
-        return z if z.shape else z[()]
-
-    return f
+from tests.other_cpu import other_cpu
 
 
 def test_the_same_robot_built_on_another_cpu_has_the_same_fingerprint(tmp_path, monkeypatch):
@@ -29,7 +17,7 @@ def test_the_same_robot_built_on_another_cpu_has_the_same_fingerprint(tmp_path, 
     build(design, tmp_path / "a", formats="mjcf")
     rng = np.random.default_rng(0)
     for name in ("sin", "cos", "tan", "arctan2", "arccos", "arcsin"):
-        monkeypatch.setattr(np, name, _other_cpu(getattr(np, name), rng))
+        monkeypatch.setattr(np, name, other_cpu(getattr(np, name), rng))
     build(design, tmp_path / "b", formats="mjcf")
     monkeypatch.undo()
     a, b = tmp_path / "a/mjcf/robot.xml", tmp_path / "b/mjcf/robot.xml"

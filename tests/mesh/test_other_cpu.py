@@ -6,6 +6,7 @@ import numpy as np
 from linkforge.design import for_limb
 from linkforge.mesh.parts import build_parts
 from linkforge.mesh.solids import ceil_count
+from tests.other_cpu import other_cpu
 
 
 def test_ceil_count():
@@ -17,15 +18,7 @@ def test_parts_meshed_with_other_last_bits_are_the_same(monkeypatch):
     design = for_limb("bennett")  # the paper's twisted limb: 0.134 m bars in 2 mm steps
     a = build_parts(design)
     rng = np.random.default_rng(0)
-    orig = np.sin
-
-    def sin(x, *args, **kw):  # another CPU's kernel: one unit in the last place off where not exact
-        y = np.asarray(orig(x, *args, **kw))
-        exact = (y == 0) | (np.abs(y) == 1)
-        z = np.where(exact, y, np.nextafter(y, np.where(rng.random(y.shape) < 0.5, np.inf, -np.inf)))
-        return z if z.shape else z[()]
-
-    monkeypatch.setattr(np, "sin", sin)
+    monkeypatch.setattr(np, "sin", other_cpu(np.sin, rng))
     b = build_parts(design)
     monkeypatch.undo()
     for name, part in a.parts.items():  # (the booleans may triangulate a face another way: same solid)
