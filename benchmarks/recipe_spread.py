@@ -30,6 +30,7 @@ BIN = Path(sys.executable).parent
 ANGVEL = "[rewards.scales]\nang_vel_xy = -0.05"
 ENVS_1024 = "[env]\nnum_envs = 1024"
 LOW_LR = "[train.algorithm]\nlearning_rate = 2.0e-4"
+CLEARANCE = "[rewards]\nfeet_clearance_target = 0.06\n[rewards.scales]\nfeet_clearance = -10.0"
 CMD_MARGIN = "[commands]\nlin_vel_x = [-1.25, 1.25]\nlin_vel_y = [-1.25, 1.25]"
 # name: (training seed, TOML lines over the limb's config, what changes)
 VARIANTS = {
@@ -46,6 +47,8 @@ VARIANTS = {
     "angvel_seed1": (1, ANGVEL, "the same, training seed 1"),
     "lr": (0, LOW_LR, "learning rate 2e-4 (was 5e-4)"),
     "lr_seed1": (1, LOW_LR, "the same, training seed 1"),
+    "clearance": (0, CLEARANCE, "swing-clearance penalty -10, target 6 cm (a term the paper does not have)"),
+    "clearance_seed1": (1, CLEARANCE, "the same, training seed 1"),
     # at --iterations 200 these two cost what the study's 512 robots x 400 iterations cost
     "envs1024": (0, ENVS_1024, "1024 robots per iteration (was 512): a PPO batch twice as large"),
     "envs1024_seed1": (1, ENVS_1024, "the same, training seed 1"),

@@ -116,6 +116,7 @@ DEFAULTS: dict = {
         "base_height_target": 0.26,
         "max_contact_force": 100.0,
         "feet_air_time_target": 0.5,
+        "feet_clearance_target": 0.06,  # m, swing height of the feet_clearance term
         "scales": {
             "termination": -0.0,
             "tracking_lin_vel": 1.0,
@@ -128,6 +129,7 @@ DEFAULTS: dict = {
             "dof_acc": -2.5e-7,
             "base_height": -0.0,
             "feet_air_time": 1.0,
+            "feet_clearance": -0.0,  # not in the paper; rewards.feet_clearance_target is its swing height
             "collision": -1.0,
             "feet_stumble": -0.0,
             "action_rate": -0.01,

@@ -156,6 +156,8 @@ class LinkforgeEnv(_VecEnvBase):
         self.dof_pos_limits = torch.as_tensor(np.clip(info.act_range, -10, 10), device=dev, dtype=self.fdtype)
         self.dof_vel_limits = torch.as_tensor(no_load, device=dev, dtype=self.fdtype)
         self.foot_adr = torch.as_tensor(info.foot_sensor, device=bd)
+        self.foot_motion_adr = torch.as_tensor(info.foot_motion_sensor, device=bd, dtype=torch.long)
+        self.foot_site_height = torch.as_tensor(info.foot_site_height, device=dev, dtype=self.fdtype)
         self.col_adr = torch.as_tensor(info.collision_sensor, device=bd, dtype=torch.long)
 
     def _buffers(self):
@@ -229,6 +231,11 @@ class LinkforgeEnv(_VecEnvBase):
         fa = self.foot_adr.to(dev)
         self.foot_found = sd[:, fa] > 0
         self.foot_forces = torch.stack([sd[:, fa + 1], sd[:, fa + 2], sd[:, fa + 3]], dim=2)
+        ma = self.foot_motion_adr.to(dev)
+        foot_xyz = torch.stack([sd[:, ma], sd[:, ma + 1], sd[:, ma + 2]], dim=2)  # (N, F, 3) world
+        self.foot_vel_xy = torch.stack([sd[:, ma + 3], sd[:, ma + 4]], dim=2)
+        ground = self.terrain.height_at(foot_xyz[..., 0].flatten(), foot_xyz[..., 1].flatten()).view(self.num_envs, -1)
+        self.foot_clearance = foot_xyz[..., 2] - ground - self.foot_site_height  # 0 standing on the ground
         self.collisions = (sd[:, self.col_adr.to(dev)] > 0).sum(dim=1) if self.col_adr.numel() else \
             torch.zeros(self.num_envs, device=dev)
         self.base_contact = sd[:, self.info.base_sensor] > 0
@@ -307,6 +314,7 @@ class LinkforgeEnv(_VecEnvBase):
             dof_pos=self.dof_pos, dof_vel=self.dof_vel, last_dof_vel=self.last_dof_vel, torques=self.motor_torque,
             actions=self.actions, last_actions=self.last_actions, default_dof_pos=self.default_dof_pos,
             foot_forces=self.foot_forces, feet_air_time=self.feet_air_time, first_contact=first_contact,
+            foot_clearance=self.foot_clearance, foot_vel_xy=self.foot_vel_xy,
             collisions=self.collisions, terminated=self.terminated & ~self.time_out_buf,
             dof_pos_limits=self.dof_pos_limits, dof_vel_limits=self.dof_vel_limits,
             torque_limits=self.torque_limit_now, dt=self.dt)

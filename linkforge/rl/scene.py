@@ -95,6 +95,8 @@ class SceneInfo:
     base_sensor: int  # sensordata address of the base's "found"
     base_body: int
     foot_sites: np.ndarray  # (F,) site ids
+    foot_motion_sensor: np.ndarray  # (F,) sensordata address of each foot site's [x, y, z, vx, vy, vz] (world)
+    foot_site_height: np.ndarray  # (F,) m, each foot site's height above the ground when the foot touches it
     home_qpos: np.ndarray  # (nq,) base at the origin on z = 0 ground, loops closed
 
 
@@ -298,6 +300,11 @@ def load_scene(robot_xml: Path, terrain: Terrain, visual: bool = False, torque_l
     if "base" not in body_names:
         raise SceneError(f"{robot_xml} has no body 'base'")
     _add_contact_sensor(spec, "base_contact", B, "base", "found", ANY)
+    for leg in LEGS:  # where each foot is and how fast it moves (the swing-clearance reward reads them)
+        for name, kind in (("pos", mujoco.mjtSensor.mjSENS_FRAMEPOS), ("vel", mujoco.mjtSensor.mjSENS_FRAMELINVEL)):
+            s = spec.add_sensor()
+            s.name, s.type = f"{leg}_foot_{name}", kind
+            s.objtype, s.objname = mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot"
     m = spec.compile()
     info = _scene_info(m, pen)
     return m, info, spec
@@ -338,10 +345,24 @@ def _scene_info(m: mujoco.MjModel, pen: list[str]) -> SceneInfo:
     if not free:
         raise SceneError("the robot has no free joint on 'base'")
     home[m.jnt_qposadr[free[0]] + 2] -= low
+    foot_height = np.array([_foot_radius(m, sid) for sid in foot_sites])
+    motion = np.array([sadr(f"{leg}_foot_pos") for leg in LEGS])
+    if not np.all(np.array([sadr(f"{leg}_foot_vel") for leg in LEGS]) == motion + 3):
+        raise SceneError("the foot position and velocity sensors are not adjacent in sensordata")
     return SceneInfo(act_names=names, act_qpos=qadr, act_dof=dadr, act_range=rng, is_wheel=is_wheel,
                      foot_sensor=foot, collision_sensor=col, collision_legs=pen, base_sensor=sadr("base_contact"),
                      base_body=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base"), foot_sites=foot_sites,
-                     home_qpos=home)
+                     foot_motion_sensor=motion, foot_site_height=foot_height, home_qpos=home)
+
+
+def _foot_radius(m: mujoco.MjModel, site: int) -> float:
+    """How high a foot site sits above the ground its foot touches: the radius of a ball toe centred on
+    it (the legged limbs' toe), else 0 (the site is the contact point)."""
+    for g in range(m.ngeom):
+        if (m.geom_bodyid[g] == m.site_bodyid[site] and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
+                and np.linalg.norm(m.geom_pos[g] - m.site_pos[site]) < 1e-6):
+            return float(m.geom_size[g, 0])
+    return 0.0
 
 
 def variants(m: mujoco.MjModel, n: int, friction, added_mass, base_body: int, seed: int) -> list[mujoco.MjModel]:

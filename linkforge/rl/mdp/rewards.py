@@ -40,6 +40,8 @@ class RewardState:
     foot_forces: torch.Tensor  # (N, F, 3) N, world frame
     feet_air_time: torch.Tensor  # (N, F) s in the air up to this step
     first_contact: torch.Tensor  # (N, F) bool: touchdown this step
+    foot_clearance: torch.Tensor  # (N, F) m, foot above the ground under it (0: standing on it)
+    foot_vel_xy: torch.Tensor  # (N, F, 2) m/s, world frame
     collisions: torch.Tensor  # (N,) number of penalized bodies touching something
     terminated: torch.Tensor  # (N,) bool, not counting time-outs
     dof_pos_limits: torch.Tensor  # (J, 2) rad
@@ -99,6 +101,15 @@ def base_height(s, p):
 def feet_air_time(s, p):
     rew = torch.sum((s.feet_air_time - p["feet_air_time_target"]) * s.first_contact.float(), dim=1)
     return rew * (torch.norm(s.commands[:, :2], dim=1) > 0.1).float()
+
+
+@reward(params=("rewards.feet_clearance_target",))
+def feet_clearance(s, p):
+    """A foot moving across the ground away from the swing height (not the paper's: the foot-clearance
+    shaping of later legged_gym-style work): sum of (clearance - target)^2 x horizontal foot speed, so a
+    planted foot costs nothing and a swinging one is pulled to the target height."""
+    err = torch.square(s.foot_clearance - p["feet_clearance_target"]) * torch.norm(s.foot_vel_xy, dim=2)
+    return torch.sum(err, dim=1) * (torch.norm(s.commands[:, :2], dim=1) > 0.1).float()
 
 
 @reward()
