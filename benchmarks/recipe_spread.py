@@ -49,6 +49,8 @@ VARIANTS = {
     "lr_seed1": (1, LOW_LR, "the same, training seed 1"),
     "clearance": (0, CLEARANCE, "swing-clearance penalty -10, target 6 cm (a term the paper does not have)"),
     "clearance_seed1": (1, CLEARANCE, "the same, training seed 1"),
+    "clearance_seed2": (2, CLEARANCE, "the same, training seed 2"),
+    "clearance_seed3": (3, CLEARANCE, "the same, training seed 3"),
     # at --iterations 200 these two cost what the study's 512 robots x 400 iterations cost
     "envs1024": (0, ENVS_1024, "1024 robots per iteration (was 512): a PPO batch twice as large"),
     "envs1024_seed1": (1, ENVS_1024, "the same, training seed 1"),

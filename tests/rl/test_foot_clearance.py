@@ -1,13 +1,12 @@
 """The swing-clearance reward's measurement: each foot's height above the ground under it, from
 the scene's foot-site sensors and the terrain's height map. Standing at home on flat ground it is 0;
-on a heightfield it follows the ground; and the term pulls a swinging foot toward the target height."""
+on a heightfield it follows the ground (the term itself: tests/rl/test_rewards.py)."""
 
 import numpy as np
 import torch
 
 from linkforge.rl.config import load_config
 from linkforge.rl.env import LinkforgeEnv
-from linkforge.rl.mdp.rewards import feet_clearance
 
 
 def _env(robot_cache, n=2, **terrain):
@@ -52,29 +51,5 @@ def test_clearance_is_measured_from_the_ground_under_the_foot(robot_cache):
         # ... and that ground is not z = 0 under every foot (else this test would not tell)
         ground = env.terrain.height_at(env.base_pos[:, 0], env.base_pos[:, 1])
         assert float(ground.abs().max()) > 0.02, ground
-    finally:
-        env.close()
-
-
-def test_the_term_costs_a_low_swing_and_not_a_planted_foot(robot_cache):
-    env = _env(robot_cache)
-    try:
-        env.reset()
-        env.step(torch.zeros(env.num_envs, env.num_actions))
-        s = env._reward_state(torch.zeros_like(env.last_contacts))
-        p = {"feet_clearance_target": 0.06}
-        n = env.num_envs
-        s.commands = torch.tensor([[1.0, 0.0, 0.0]] * n)
-        s.foot_clearance = torch.zeros(n, 4)
-        s.foot_vel_xy = torch.zeros(n, 4, 2)
-        assert torch.all(feet_clearance(s, p) == 0)  # planted feet: no cost
-        s.foot_vel_xy[:, 0, 0] = 2.0  # one foot swinging at 2 m/s along the ground
-        low = feet_clearance(s, p)
-        np.testing.assert_allclose(low.numpy(), 0.06 ** 2 * 2.0)
-        s.foot_clearance[:, 0] = 0.06
-        assert torch.all(feet_clearance(s, p) == 0)  # at the swing height: no cost
-        s.commands[:] = 0.0
-        s.foot_clearance[:, 0] = 0.0
-        assert torch.all(feet_clearance(s, p) == 0)  # standing still is not asked to step
     finally:
         env.close()

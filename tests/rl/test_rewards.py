@@ -19,6 +19,7 @@ def state(**kw):
         base_height=torch.full((N,), P["base_height_target"]), commands=z(N, 3), dof_pos=z(N, J), dof_vel=z(N, J),
         last_dof_vel=z(N, J), torques=z(N, J), actions=z(N, J), last_actions=z(N, J), default_dof_pos=z(J),
         foot_forces=z(N, F, 3), feet_air_time=z(N, F), first_contact=torch.zeros(N, F, dtype=torch.bool),
+        foot_clearance=z(N, F), foot_vel_xy=z(N, F, 2),
         collisions=z(N), terminated=torch.zeros(N, dtype=torch.bool),
         dof_pos_limits=torch.tensor([[-1.0, 1.0]] * J), dof_vel_limits=torch.full((J,), 8.0),
         torque_limits=torch.full((N, J), 3.0), dt=0.02)
@@ -98,6 +99,22 @@ def test_feet_and_contacts():
     assert R.collision(s, P).tolist() == [2.0, 0.0]
     assert R.termination(s, P).tolist() == [0.0, 1.0]
     assert R.stand_still(s, P).tolist() == pytest.approx([0.0, 0.3])
+
+
+def test_feet_clearance():
+    p = {"feet_clearance_target": 0.06}
+    cmd = torch.tensor([[1.0, 0.0, 0.0]] * 2)
+    assert torch.all(R.feet_clearance(state(commands=cmd), p) == 0)  # planted feet cost nothing
+    vel = torch.zeros(2, 4, 2)
+    vel[:, 0] = torch.tensor([1.2, 1.6])  # one foot swinging at 2 m/s
+    low = torch.zeros(2, 4)
+    low[:, 0] = 0.02  # 2 cm above the ground: 4 cm under the target
+    assert torch.allclose(R.feet_clearance(state(commands=cmd, foot_vel_xy=vel, foot_clearance=low), p),
+                          torch.full((2,), 0.04 ** 2 * 2.0))
+    low[:, 0] = 0.06
+    assert torch.all(R.feet_clearance(state(commands=cmd, foot_vel_xy=vel, foot_clearance=low), p) == 0)
+    low[:, 0] = 0.0  # standing still is not asked to lift its feet
+    assert torch.all(R.feet_clearance(state(foot_vel_xy=vel, foot_clearance=low), p) == 0)
 
 
 def test_compute_scales_by_dt_clips_and_adds_termination_after():
