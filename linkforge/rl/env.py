@@ -29,7 +29,7 @@ from linkforge.rl.mdp.curriculum import CurriculumManager
 from linkforge.rl.mdp.events import EventManager, ResetState
 from linkforge.rl.mdp.frames import quat_rotate_inverse, yaw_of
 from linkforge.rl.mdp.observations import ObservationManager
-from linkforge.rl.mdp.rewards import RewardManager, RewardState
+from linkforge.rl.mdp.rewards import FOOT_MOTION_TERMS, RewardManager, RewardState
 from linkforge.rl.mdp.terminations import TerminationManager
 from linkforge.rl.robot import design_of_env
 from linkforge.rl.scene import LEGS, apply_sim_options, load_scene, robot_xml_path
@@ -118,6 +118,8 @@ class LinkforgeEnv(_VecEnvBase):
         self._buffers()
         self._terrain_layout()
         self.reward_manager = RewardManager(cfg)
+        self.track_feet = any(t.name in FOOT_MOTION_TERMS for t in self.reward_manager.terms)
+        self.foot_clearance = self.foot_vel_xy = None  # (N, F) m above the ground, (N, F, 2) m/s, when tracked
         self.termination_manager = TerminationManager(self)
         self.curriculum_manager = CurriculumManager(self)
         self.observation_manager = ObservationManager(self)
@@ -231,11 +233,12 @@ class LinkforgeEnv(_VecEnvBase):
         fa = self.foot_adr.to(dev)
         self.foot_found = sd[:, fa] > 0
         self.foot_forces = torch.stack([sd[:, fa + 1], sd[:, fa + 2], sd[:, fa + 3]], dim=2)
-        ma = self.foot_motion_adr.to(dev)
-        foot_xyz = torch.stack([sd[:, ma], sd[:, ma + 1], sd[:, ma + 2]], dim=2)  # (N, F, 3) world
-        self.foot_vel_xy = torch.stack([sd[:, ma + 3], sd[:, ma + 4]], dim=2)
-        ground = self.terrain.height_at(foot_xyz[..., 0].flatten(), foot_xyz[..., 1].flatten()).view(self.num_envs, -1)
-        self.foot_clearance = foot_xyz[..., 2] - ground - self.foot_site_height  # 0 standing on the ground
+        if self.track_feet:  # only a term that reads them pays for the terrain lookups
+            ma = self.foot_motion_adr.to(dev)
+            foot_xyz = torch.stack([sd[:, ma], sd[:, ma + 1], sd[:, ma + 2]], dim=2)  # (N, F, 3) world
+            self.foot_vel_xy = torch.stack([sd[:, ma + 3], sd[:, ma + 4]], dim=2)
+            ground = self.terrain.height_at(foot_xyz[..., 0].flatten(), foot_xyz[..., 1].flatten())
+            self.foot_clearance = foot_xyz[..., 2] - ground.view(self.num_envs, -1) - self.foot_site_height
         self.collisions = (sd[:, self.col_adr.to(dev)] > 0).sum(dim=1) if self.col_adr.numel() else \
             torch.zeros(self.num_envs, device=dev)
         self.base_contact = sd[:, self.info.base_sensor] > 0

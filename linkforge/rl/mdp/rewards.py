@@ -21,6 +21,7 @@ from linkforge.rl.mdp.terms import Registry, resolve_params
 
 REWARDS = Registry("reward")
 reward = REWARDS.register
+FOOT_MOTION_TERMS = ("feet_clearance",)  # the terms that read foot_clearance / foot_vel_xy (else left None)
 
 
 @dataclass
@@ -40,8 +41,8 @@ class RewardState:
     foot_forces: torch.Tensor  # (N, F, 3) N, world frame
     feet_air_time: torch.Tensor  # (N, F) s in the air up to this step
     first_contact: torch.Tensor  # (N, F) bool: touchdown this step
-    foot_clearance: torch.Tensor  # (N, F) m, foot above the ground under it (0: standing on it)
-    foot_vel_xy: torch.Tensor  # (N, F, 2) m/s, world frame
+    foot_clearance: torch.Tensor | None  # (N, F) m, foot above the ground under it (0: standing on it)
+    foot_vel_xy: torch.Tensor | None  # (N, F, 2) m/s, world frame
     collisions: torch.Tensor  # (N,) number of penalized bodies touching something
     terminated: torch.Tensor  # (N,) bool, not counting time-outs
     dof_pos_limits: torch.Tensor  # (J, 2) rad
