@@ -100,8 +100,10 @@ class LinkforgeEnv(_VecEnvBase):
         self.decimation = int(s["decimation"])
         self.dt = self.physics_dt * self.nsub
         self.max_episode_length = int(math.ceil(float(e["episode_length_s"]) / self.dt))
+        self.track_feet = any(float(cfg["rewards"]["scales"].get(t, 0.0)) != 0.0 for t in FOOT_MOTION_TERMS)
         m, info, _ = load_scene(xml, self.terrain, visual=visual, dt=self.physics_dt,
-                                friction=float(cfg["terrain"]["friction"]), torque_limits=None)
+                                friction=float(cfg["terrain"]["friction"]), torque_limits=None,
+                                foot_motion=self.track_feet)
         # The motors are the model's: each actuator's stall torque and no-load speed as robot.xml
         # carries them (its user data), never a preset's; torque_scale multiplies the stall torque.
         stall, no_load = motor_limits(m)
@@ -118,7 +120,6 @@ class LinkforgeEnv(_VecEnvBase):
         self._buffers()
         self._terrain_layout()
         self.reward_manager = RewardManager(cfg)
-        self.track_feet = any(t.name in FOOT_MOTION_TERMS for t in self.reward_manager.terms)
         self.foot_clearance = self.foot_vel_xy = None  # (N, F) m above the ground, (N, F, 2) m/s, when tracked
         self.termination_manager = TerminationManager(self)
         self.curriculum_manager = CurriculumManager(self)

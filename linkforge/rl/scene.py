@@ -95,7 +95,8 @@ class SceneInfo:
     base_sensor: int  # sensordata address of the base's "found"
     base_body: int
     foot_sites: np.ndarray  # (F,) site ids
-    foot_motion_sensor: np.ndarray  # (F,) sensordata address of each foot site's [x, y, z, vx, vy, vz] (world)
+    foot_motion_sensor: np.ndarray  # (F,) sensordata address of each foot site's [x, y, z, vx, vy, vz] (world);
+    # empty unless load_scene(foot_motion=True)
     foot_site_height: np.ndarray  # (F,) m, each foot site's height above the ground when the foot touches it
     home_qpos: np.ndarray  # (nq,) base at the origin on z = 0 ground, loops closed
 
@@ -230,8 +231,11 @@ def _dress(spec: mujoco.MjSpec, ground: list) -> None:
 
 
 def load_scene(robot_xml: Path, terrain: Terrain, visual: bool = False, torque_limits: np.ndarray | None = None,
-               friction: float = 1.0, dt: float | None = None) -> tuple[mujoco.MjModel, SceneInfo, mujoco.MjSpec]:
-    """Compile robot + ground + sensors. torque_limits: per-actuator |ctrl| bound (N m)."""
+               friction: float = 1.0, dt: float | None = None,
+               foot_motion: bool = False) -> tuple[mujoco.MjModel, SceneInfo, mujoco.MjSpec]:
+    """Compile robot + ground + sensors. torque_limits: per-actuator |ctrl| bound (N m). foot_motion: add
+    each foot site's position and velocity sensors (MuJoCo computes them every physics step, so only a
+    scene whose rewards read them carries them)."""
     robot_xml = Path(robot_xml)
     if not robot_xml.exists():
         raise SceneError(f"robot model = {str(robot_xml)!r} does not exist: run `linkforge build` first")
@@ -300,17 +304,17 @@ def load_scene(robot_xml: Path, terrain: Terrain, visual: bool = False, torque_l
     if "base" not in body_names:
         raise SceneError(f"{robot_xml} has no body 'base'")
     _add_contact_sensor(spec, "base_contact", B, "base", "found", ANY)
-    for leg in LEGS:  # where each foot is and how fast it moves (the swing-clearance reward reads them)
+    for leg in LEGS if foot_motion else ():  # where each foot is and how fast it moves
         for name, kind in (("pos", mujoco.mjtSensor.mjSENS_FRAMEPOS), ("vel", mujoco.mjtSensor.mjSENS_FRAMELINVEL)):
             s = spec.add_sensor()
             s.name, s.type = f"{leg}_foot_{name}", kind
             s.objtype, s.objname = mujoco.mjtObj.mjOBJ_SITE, f"{leg}_foot"
     m = spec.compile()
-    info = _scene_info(m, pen)
+    info = _scene_info(m, pen, foot_motion)
     return m, info, spec
 
 
-def _scene_info(m: mujoco.MjModel, pen: list[str]) -> SceneInfo:
+def _scene_info(m: mujoco.MjModel, pen: list[str], foot_motion: bool) -> SceneInfo:
     names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu)]
     jid = m.actuator_trnid[:, 0]
     qadr = m.jnt_qposadr[jid].copy()
@@ -346,8 +350,8 @@ def _scene_info(m: mujoco.MjModel, pen: list[str]) -> SceneInfo:
         raise SceneError("the robot has no free joint on 'base'")
     home[m.jnt_qposadr[free[0]] + 2] -= low
     foot_height = np.array([_foot_radius(m, sid) for sid in foot_sites])
-    motion = np.array([sadr(f"{leg}_foot_pos") for leg in LEGS])
-    if not np.all(np.array([sadr(f"{leg}_foot_vel") for leg in LEGS]) == motion + 3):
+    motion = np.array([sadr(f"{leg}_foot_pos") for leg in LEGS] if foot_motion else [], dtype=int)
+    if foot_motion and not np.all(np.array([sadr(f"{leg}_foot_vel") for leg in LEGS]) == motion + 3):
         raise SceneError("the foot position and velocity sensors are not adjacent in sensordata")
     return SceneInfo(act_names=names, act_qpos=qadr, act_dof=dadr, act_range=rng, is_wheel=is_wheel,
                      foot_sensor=foot, collision_sensor=col, collision_legs=pen, base_sensor=sadr("base_contact"),

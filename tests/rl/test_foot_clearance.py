@@ -53,3 +53,18 @@ def test_clearance_is_measured_from_the_ground_under_the_foot(robot_cache):
         assert float(ground.abs().max()) > 0.02, ground
     finally:
         env.close()
+
+
+def test_the_sensors_are_only_there_when_a_term_reads_them(robot_cache):
+    on = _env(robot_cache)
+    off = LinkforgeEnv(load_config("bennett", {"env": {"num_envs": 2, "nthread": 1}, "terrain": {"kind": "flat"}}),
+                       cache_dir=robot_cache)
+    try:
+        assert off.mj_model.nsensor == on.mj_model.nsensor - 8  # framepos + framelinvel per foot
+        assert len(off.info.foot_motion_sensor) == 0 and len(on.info.foot_motion_sensor) == 4
+        off.reset()
+        off.step(torch.zeros(2, off.num_actions))
+        assert off.foot_clearance is None
+    finally:
+        on.close()
+        off.close()
