@@ -381,7 +381,7 @@ def record(env: LinkforgeEnv, policy, warmup_s: float, seconds: float) -> dict:
 
     def step(ctrl):
         states.append(b._state.copy())
-        ctrls.append(ctrl.detach().cpu().numpy().astype(np.float64))
+        ctrls.append(np.array(ctrl if isinstance(ctrl, np.ndarray) else ctrl.detach().cpu().numpy(), np.float64))
         variants.append(b._variant.copy())  # the domain-randomization model each world steps
         inner(ctrl)
 

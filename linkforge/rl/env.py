@@ -55,12 +55,53 @@ def terrain_from_cfg(tc: dict) -> Terrain:
         raise ConfigError(str(exc)) from exc
 
 
-def motor_envelope(tau: torch.Tensor, qd: torch.Tensor, stall: torch.Tensor, no_load: torch.Tensor):
+def motor_envelope(tau, qd, stall, no_load):
     """(torque, limit) of motors commanded `tau` at joint speed `qd`: the torque-speed envelope limits
-    motoring (tau, qd of one sign) to stall (1 - |qd| / no_load); braking gets the full stall torque."""
-    env_lim = stall * torch.clip(1.0 - qd.abs() / no_load, 0.0, 1.0)
-    lim = torch.where(tau * qd > 0, env_lim, stall.expand_as(env_lim))
-    return torch.clip(tau, -lim, lim), lim
+    motoring (tau, qd of one sign) to stall (1 - |qd| / no_load); braking gets the full stall torque.
+    torch tensors or numpy arrays (the same arithmetic, element by element)."""
+    xp = np if isinstance(tau, np.ndarray) else torch
+    env_lim = stall * xp.clip(1.0 - abs(qd) / no_load, 0.0, 1.0)
+    lim = xp.where(tau * qd > 0, env_lim, stall)  # (A,) broadcast over the robots
+    return xp.clip(tau, -lim, lim), lim
+
+
+class _BackendOps:
+    """The robot's index maps, motor data and home pose in the backend's own array type (numpy for a
+    backend whose arrays() are numpy views, torch on its device otherwise), so that the PD law and
+    the motor envelope run every physics step without converting."""
+
+    def __init__(self, env: LinkforgeEnv):
+        b = env.backend
+        qpos, _ = b.arrays()
+        self.numpy = isinstance(qpos, np.ndarray)
+        conv = (lambda t: t.detach().cpu().numpy()) if self.numpy else (lambda t: t.to(b.device))  # noqa: E731
+        self.xp = np if self.numpy else torch
+        self.q_idx, self.v_idx = conv(env.q_idx).astype(np.int64) if self.numpy else env.q_idx, \
+            conv(env.v_idx).astype(np.int64) if self.numpy else env.v_idx
+        self.stall, self.no_load = conv(env.stall.to(torch.float64)), conv(env.no_load.to(torch.float64))
+        self.wheel = conv(env.wheel)
+        self.has_wheel = bool(env.wheel.any())
+        self.home_q = conv(env.home[env.q_idx.to(env.device)].to(torch.float64))
+        self.dtype = qpos.dtype
+
+    def put(self, t: torch.Tensor):
+        """An env tensor in the backend's array type and float precision."""
+        if self.numpy:
+            return t.detach().cpu().numpy().astype(self.dtype)
+        return t.to(self.q_idx.device, self.dtype)
+
+    def no_bad(self, n: int):
+        return np.zeros(n, dtype=bool) if self.numpy else torch.zeros(n, dtype=torch.bool, device=self.q_idx.device)
+
+    def put_bad(self, t: torch.Tensor):
+        return t.numpy() if self.numpy else t.to(self.q_idx.device)
+
+    def get(self, a, device, dtype) -> torch.Tensor:
+        """A backend array (or a float) as an env tensor."""
+        if isinstance(a, float):
+            a = np.full(1, a)
+        t = torch.from_numpy(np.asarray(a)) if self.numpy else a
+        return t.to(device, dtype)
 
 
 def motor_limits(m) -> tuple[np.ndarray, np.ndarray]:
@@ -117,6 +158,7 @@ class LinkforgeEnv(_VecEnvBase):
         self.event_manager.on_startup(self)  # model variants (domain randomization)
         self._start_backend()
         self._robot_tensors(info, stall, no_load)
+        self._ops = _BackendOps(self)
         self._buffers()
         self._terrain_layout()
         self.reward_manager = RewardManager(cfg)
@@ -253,35 +295,37 @@ class LinkforgeEnv(_VecEnvBase):
         clip = float(self.cfg["control"]["clip_actions"])
         self.actions = torch.clip(actions.to(self.device, self.fdtype), -clip, clip)
         b = self.backend
-        bd, dt = self.bdev, self.physics_dt
-        act = self.actions.to(bd, b.qpos.dtype)
-        target = self.home[self.q_idx.to(self.device)].to(bd, b.qpos.dtype) + self.action_scale * act
+        ops = self._ops  # the backend's own arrays: numpy on the CPU (small torch ops cost ~10x more there)
+        act = ops.put(self.actions)
+        target = ops.home_q + self.action_scale * act
         wheel_target = act * float(self.cfg["control"]["wheel_action_scale"])
         wkd = float(self.cfg["control"]["wheel_damping"])
-        bad = torch.zeros(self.num_envs, dtype=torch.bool, device=bd)
-        energy = torch.zeros(self.num_envs, dtype=b.qpos.dtype, device=bd)
+        xp, qi, vi, dt = ops.xp, ops.q_idx, ops.v_idx, self.physics_dt
+        bad = ops.no_bad(self.num_envs)
+        energy = 0.0
         for _ in range(self.nsub):
-            q = b.qpos[:, self.q_idx]
-            qd = b.qvel[:, self.v_idx]
+            qpos, qvel = b.arrays()
+            q, qd = qpos[:, qi], qvel[:, vi]
             tau = self.kp * (target - q) - self.kd * qd
-            if bool(self.wheel.any()):
-                tau = torch.where(self.wheel, wkd * (wheel_target - qd), tau)
-            tau, lim = motor_envelope(tau, qd, self.stall.to(qd.dtype), self.no_load.to(qd.dtype))
+            if ops.has_wheel:
+                tau = xp.where(ops.wheel, wkd * (wheel_target - qd), tau)
+            tau, lim = motor_envelope(tau, qd, ops.stall, ops.no_load)
             b.step(tau)
-            qd_new = b.qvel[:, self.v_idx]
-            energy += torch.sum(torch.abs(tau * qd_new), dim=1) * dt
-            bad |= b.unstable()
-        self.motor_torque = tau.to(self.device, self.fdtype)
-        self.motor_vel = qd_new.to(self.device, self.fdtype)
-        self.torque_limit_now = lim.to(self.device, self.fdtype)
-        self.limit_vel = qd.to(self.device, self.fdtype)  # the joint speed the last envelope was taken at
-        self.energy_step = energy.to(self.device, self.fdtype)
+            qd_new = b.arrays()[1][:, vi]
+            energy = energy + abs(tau * qd_new).sum(1) * dt
+            bad |= ops.put_bad(b.unstable())
+        get = ops.get
+        self.motor_torque = get(tau, self.device, self.fdtype)
+        self.motor_vel = get(qd_new, self.device, self.fdtype)
+        self.torque_limit_now = get(lim, self.device, self.fdtype)
+        self.limit_vel = get(qd, self.device, self.fdtype)  # the joint speed the last envelope was taken at
+        self.energy_step = get(energy, self.device, self.fdtype)
+        bad = get(bad, self.device, torch.bool)
         self.energy += self.energy_step
         self.episode_length_buf += 1
         self.common_step += 1
         self._refresh()
         s = self.cfg["sim"]
-        bad = bad.to(self.device)
         bad |= ~torch.isfinite(self.base_pos).all(1) | ~torch.isfinite(self.dof_vel).all(1)
         bad |= torch.nan_to_num(self.dof_vel, nan=1e9).abs().max(1).values > float(s["max_joint_vel"])
         bad |= torch.nan_to_num(self.base_lin_vel, nan=1e9).norm(dim=1) > float(s["max_base_vel"])

@@ -22,7 +22,13 @@ class Backend(ABC):
     device: torch.device
 
     @abstractmethod
-    def step(self, ctrl: torch.Tensor) -> None: ...
+    def step(self, ctrl) -> None:
+        """ctrl: (nworld, nu), a torch tensor, or an array of the kind arrays() returns."""
+
+    def arrays(self):
+        """(qpos, qvel) of the current state in the backend's own array type, for code that runs every
+        physics step (the env's PD law): torch tensors here; a backend may give numpy views instead."""
+        return self.qpos, self.qvel
 
     @abstractmethod
     def set_state(self, ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None: ...

@@ -74,8 +74,12 @@ class MujocoCPU(Backend):
         for i, v in zip(ids.tolist(), var.tolist(), strict=True):
             self._model_list[i] = self.models[v]
 
-    def step(self, ctrl: torch.Tensor) -> None:
-        self._ctrl[:, 0, :] = ctrl.detach().cpu().numpy()
+    def arrays(self):
+        """numpy views of the current state rows (what the torch views share)."""
+        return self._state[:, self.lay["qpos"]], self._state[:, self.lay["qvel"]]
+
+    def step(self, ctrl) -> None:
+        self._ctrl[:, 0, :] = ctrl if isinstance(ctrl, np.ndarray) else ctrl.detach().cpu().numpy()
         src = self._buf[self._cur]
         dst = self._buf[1 - self._cur]
         t0 = src[:, 0, self.lay["time"]][:, 0].copy()
