@@ -76,8 +76,7 @@ class _BackendOps:
         self.numpy = isinstance(qpos, np.ndarray)
         conv = (lambda t: t.detach().cpu().numpy()) if self.numpy else (lambda t: t.to(b.device))  # noqa: E731
         self.xp = np if self.numpy else torch
-        self.q_idx, self.v_idx = conv(env.q_idx).astype(np.int64) if self.numpy else env.q_idx, \
-            conv(env.v_idx).astype(np.int64) if self.numpy else env.v_idx
+        self.q_idx, self.v_idx = conv(env.q_idx.long()), conv(env.v_idx.long())
         self.stall, self.no_load = conv(env.stall.to(torch.float64)), conv(env.no_load.to(torch.float64))
         self.wheel = conv(env.wheel)
         self.has_wheel = bool(env.wheel.any())
@@ -97,11 +96,8 @@ class _BackendOps:
         return t.numpy() if self.numpy else t.to(self.q_idx.device)
 
     def get(self, a, device, dtype) -> torch.Tensor:
-        """A backend array (or a float) as an env tensor."""
-        if isinstance(a, float):
-            a = np.full(1, a)
-        t = torch.from_numpy(np.asarray(a)) if self.numpy else a
-        return t.to(device, dtype)
+        """A backend array as an env tensor."""
+        return (torch.from_numpy(a) if self.numpy else a).to(device, dtype)
 
 
 def motor_limits(m) -> tuple[np.ndarray, np.ndarray]:
