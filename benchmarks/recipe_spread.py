@@ -32,28 +32,28 @@ ENVS_1024 = "[env]\nnum_envs = 1024"
 LOW_LR = "[train.algorithm]\nlearning_rate = 2.0e-4"
 CLEARANCE = "[rewards]\nfeet_clearance_target = 0.06\n[rewards.scales]\nfeet_clearance = -10.0"
 CMD_MARGIN = "[commands]\nlin_vel_x = [-1.25, 1.25]\nlin_vel_y = [-1.25, 1.25]"
+
+
+def on_seeds(name: str, toml: str, what: str, seeds=(0, 1)) -> dict:
+    """One knob's variants on several training seeds: `name` on seed 0, `name_seedK` on seed K."""
+    return {name if k == 0 else f"{name}_seed{k}": (k, toml, what if k == 0 else f"the same, training seed {k}")
+            for k in seeds}
+
+
 # name: (training seed, TOML lines over the limb's config, what changes)
 VARIANTS = {
     "seed0": (0, "", "the recipe (the study's run, first 200 iterations)"),
-    "seed1": (1, "", "the recipe, training seed 1"),
-    "seed2": (2, "", "the recipe, training seed 2"),
-    "seed3": (3, "", "the recipe, training seed 3"),
+    **{f"seed{k}": (k, "", f"the recipe, training seed {k}") for k in (1, 2, 3)},
     "height_noise": (0, "[noise]\nheight = 0.04", "height-scan noise 0.04 m (legged_gym's 0.1 scaled to the 0.2 m base)"),
     "rough_share": (0, "[terrain]\nproportions = [0.1, 0.3, 0.6]", "tile mix flat / smooth / rough 0.1 / 0.3 / 0.6 (was 0.2 / 0.4 / 0.4)"),
     "rough_rising": (0, "[terrain]\nrough_noise = [0.02, 0.08]", "rough noise rising with the level, +-0.02 to +-0.08 m (was 0.05)"),
-    "cmd_margin": (0, CMD_MARGIN, "commands vx, vy in [-1.25, 1.25] m/s (was [-1, 1]): the course's 1 m/s inside the range"),
-    "cmd_margin_seed1": (1, CMD_MARGIN, "the same, training seed 1"),
-    "angvel": (0, ANGVEL, "roll / pitch rate penalty at legged_gym's -0.05 (was -0.02)"),
-    "angvel_seed1": (1, ANGVEL, "the same, training seed 1"),
-    "lr": (0, LOW_LR, "learning rate 2e-4 (was 5e-4)"),
-    "lr_seed1": (1, LOW_LR, "the same, training seed 1"),
-    "clearance": (0, CLEARANCE, "swing-clearance penalty -10, target 6 cm (a term the paper does not have)"),
-    "clearance_seed1": (1, CLEARANCE, "the same, training seed 1"),
-    "clearance_seed2": (2, CLEARANCE, "the same, training seed 2"),
-    "clearance_seed3": (3, CLEARANCE, "the same, training seed 3"),
+    **on_seeds("cmd_margin", CMD_MARGIN, "commands vx, vy in [-1.25, 1.25] m/s (was [-1, 1]): the course's 1 m/s inside the range"),
+    **on_seeds("angvel", ANGVEL, "roll / pitch rate penalty at legged_gym's -0.05 (was -0.02)"),
+    **on_seeds("lr", LOW_LR, "learning rate 2e-4 (was 5e-4)"),
+    **on_seeds("clearance", CLEARANCE, "swing-clearance penalty -10, target 6 cm (a term the paper does not have)",
+               seeds=(0, 1, 2, 3)),
     # at --iterations 200 these two cost what the study's 512 robots x 400 iterations cost
-    "envs1024": (0, ENVS_1024, "1024 robots per iteration (was 512): a PPO batch twice as large"),
-    "envs1024_seed1": (1, ENVS_1024, "the same, training seed 1"),
+    **on_seeds("envs1024", ENVS_1024, "1024 robots per iteration (was 512): a PPO batch twice as large"),
 }
 COURSE_SEEDS = (7, 8)
 
