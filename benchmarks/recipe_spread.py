@@ -31,6 +31,8 @@ ANGVEL = "[rewards.scales]\nang_vel_xy = -0.05"
 ENVS_1024 = "[env]\nnum_envs = 1024"
 LOW_LR = "[train.algorithm]\nlearning_rate = 2.0e-4"
 CLEARANCE = "[rewards]\nfeet_clearance_target = 0.06\n[rewards.scales]\nfeet_clearance = -10.0"
+ENTROPY = "[train.algorithm]\nentropy_coef = 0.002"
+NO_FALL_COST = "[rewards.scales]\ntermination = 0.0"
 CMD_MARGIN = "[commands]\nlin_vel_x = [-1.25, 1.25]\nlin_vel_y = [-1.25, 1.25]"
 
 
@@ -51,6 +53,11 @@ VARIANTS = {
     **on_seeds("angvel", ANGVEL, "roll / pitch rate penalty at legged_gym's -0.05 (was -0.02)"),
     **on_seeds("lr", LOW_LR, "learning rate 2e-4 (was 5e-4)"),
     **on_seeds("clearance", CLEARANCE, "swing-clearance penalty -10, target 6 cm (a term the paper does not have)",
+               seeds=(0, 1, 2, 3)),
+    **on_seeds("entropy", ENTROPY, "entropy bonus 0.002 (was legged_gym's 0.01, under which the action std grows "
+               "0.84 -> 1.0 in 200 iterations)", seeds=(0, 1, 2, 3)),
+    # the recipe before its fall cost (configs/legged.toml, rewards.scales.termination = -200): falls cost nothing
+    **on_seeds("no_fall_cost", NO_FALL_COST, "no fall cost (termination 0, the recipe until 2026-12-18)",
                seeds=(0, 1, 2, 3)),
     # at --iterations 200 these two cost what the study's 512 robots x 400 iterations cost
     **on_seeds("envs1024", ENVS_1024, "1024 robots per iteration (was 512): a PPO batch twice as large"),

@@ -37,6 +37,8 @@ def test_each_variant_changes_only_its_knob(tmp_path, limb):
                  "envs1024": [".env.num_envs"], "envs1024_seed1": [".env.num_envs"]}
     # the clearance target is DEFAULTS' 0.06 m, written out in the variant: only the weight changes
     expected |= {f"clearance{s}": [".rewards.scales.feet_clearance"] for s in ("", "_seed1", "_seed2", "_seed3")}
+    expected |= {f"entropy{s}": [".train.algorithm.entropy_coef"] for s in ("", "_seed1", "_seed2", "_seed3")}
+    expected |= {f"no_fall_cost{s}": [".rewards.scales.termination"] for s in ("", "_seed1", "_seed2", "_seed3")}
     for name, (seed, toml, _) in b.VARIANTS.items():
         f = tmp_path / f"{name}.toml"
         f.write_text(f'extends = "{limb}"\n{toml}\n')
