@@ -11,7 +11,10 @@ unchanged recipe. Beside it, a score that never looks at the course: falls of 12
 another draw of the training terrain (course-types, terrain seed 1; training uses 0), all levels,
 commanded 1 m/s forward or sideways with observation noise on, the kind of figure one could pick a
 training run by. Runs already in --dir are reused (training is deterministic for a seed and
-config), so a rerun only evaluates; training runs two at a time with one thread each.
+config on one machine), so a rerun only evaluates; a run trained with another config than the
+variant gives today (a limb config changed since) is refused, never mixed in. Training runs two at a
+time with one thread each. Every variant changes one knob of today's recipe (configs/legged.toml):
+the tables in docs/study.md measured before 2026-12-18 changed the recipe without its fall cost.
 
     .venv/bin/python benchmarks/recipe_spread.py --dir runs/spread            # ~1 h on 2 cores
     .venv/bin/python benchmarks/recipe_spread.py --dir runs/spread --only seed0,seed1
@@ -70,13 +73,35 @@ def checkpoint(root: Path, name: str, iterations: int) -> Path:
     return root / name / "run" / "checkpoints" / f"model_{iterations}.pt"
 
 
+def recipe_stamp(limb: str, name: str) -> str:
+    """What a variant's run is trained with: the merged config of its TOML over the limb's, and its seed."""
+    import hashlib
+    import tempfile
+
+    from linkforge.rl.config import load_config
+
+    seed, toml, _ = VARIANTS[name]
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "config.toml"
+        f.write_text(f'extends = "{limb}"\n{toml}\n')
+        cfg = load_config(limb, path=f)
+    return hashlib.sha256(json.dumps([cfg, seed], sort_keys=True).encode()).hexdigest()
+
+
 def train(limb: str, name: str, root: Path, iterations: int) -> subprocess.Popen | None:
     seed, toml, _ = VARIANTS[name]
     d = root / name
+    stamp = recipe_stamp(limb, name)
+    if (d / "run").exists():  # reuse a run only if the configs it was trained with are today's
+        have = (d / "recipe.sha256").read_text().strip() if (d / "recipe.sha256").exists() else ""
+        if have != stamp:
+            sys.exit(f"recipe_spread.py: {d} was trained with another config than {name!r} gives today (the limb "
+                     "configs changed since): give another --dir")
     if checkpoint(root, name, iterations).exists():
         return None
     d.mkdir(parents=True, exist_ok=True)
     (d / "config.toml").write_text(f'extends = "{limb}"\n{toml}\n')
+    (d / "recipe.sha256").write_text(stamp + "\n")
     cmd = [str(BIN / "linkforge"), "train", "--limb", limb, "--terrain", "course-types", "--init-from",
            f"examples/policies/{limb}", "--iterations", str(iterations), "--save-interval", "50", "--seed",
            str(seed), "--config", str(d / "config.toml"), "--threads", "1", "--quiet", "--out", str(d / "run")]

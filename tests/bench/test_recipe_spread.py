@@ -53,3 +53,20 @@ def test_an_unknown_variant_is_refused(tmp_path):
                         "--only", "seed0,nope"], capture_output=True, text=True)
     assert r.returncode == 2 and "unknown variant 'nope'" in r.stderr
     assert not any(tmp_path.iterdir())  # nothing trained, nothing written
+
+
+def test_a_run_trained_with_another_config_is_refused(tmp_path):
+    """A run left in --dir by an older recipe (no stamp, or another one) is never reused as today's."""
+    run = tmp_path / "bennett" / "seed0" / "run"
+    run.mkdir(parents=True)
+    r = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "recipe_spread.py"), "--dir", str(tmp_path),
+                        "--only", "seed0"], capture_output=True, text=True)
+    assert r.returncode == 1 and "was trained with another config" in r.stderr
+    assert sorted(p.name for p in run.parent.iterdir()) == ["run"]  # nothing written, nothing trained
+
+
+def test_the_stamp_follows_the_config():
+    b = _bench()
+    assert b.recipe_stamp("bennett", "seed0") != b.recipe_stamp("bennett", "no_fall_cost")
+    assert b.recipe_stamp("bennett", "seed0") != b.recipe_stamp("bennett", "seed1")
+    assert b.recipe_stamp("bennett", "seed0") == b.recipe_stamp("bennett", "seed0")
