@@ -13,8 +13,7 @@ commanded 1 m/s forward or sideways with observation noise on, the kind of figur
 training run by. Runs already in --dir are reused (training is deterministic for a seed and
 config on one machine), so a rerun only evaluates; a run trained with another config than the
 variant gives today (a limb config changed since) is refused, never mixed in. Training runs two at a
-time with one thread each. Every variant changes one knob of today's recipe (configs/legged.toml):
-the tables in docs/study.md measured before 2026-12-18 changed the recipe without its fall cost.
+time with one thread each. Every variant changes one knob of today's recipe (configs/legged.toml).
 
     .venv/bin/python benchmarks/recipe_spread.py --dir runs/spread            # ~1 h on 2 cores
     .venv/bin/python benchmarks/recipe_spread.py --dir runs/spread --only seed0,seed1
@@ -35,7 +34,7 @@ ENVS_1024 = "[env]\nnum_envs = 1024"
 LOW_LR = "[train.algorithm]\nlearning_rate = 2.0e-4"
 CLEARANCE = "[rewards]\nfeet_clearance_target = 0.06\n[rewards.scales]\nfeet_clearance = -10.0"
 ENTROPY = "[train.algorithm]\nentropy_coef = 0.002"
-NO_FALL_COST = "[rewards.scales]\ntermination = 0.0"
+FALL_COST = "[rewards.scales]\ntermination = -200.0"
 CMD_MARGIN = "[commands]\nlin_vel_x = [-1.25, 1.25]\nlin_vel_y = [-1.25, 1.25]"
 
 
@@ -59,8 +58,8 @@ VARIANTS = {
                seeds=(0, 1, 2, 3)),
     **on_seeds("entropy", ENTROPY, "entropy bonus 0.002 (was legged_gym's 0.01, under which the action std grows "
                "0.84 -> 1.0 in 200 iterations)", seeds=(0, 1, 2, 3)),
-    # the recipe before its fall cost (configs/legged.toml, rewards.scales.termination = -200): falls cost nothing
-    **on_seeds("no_fall_cost", NO_FALL_COST, "no fall cost (termination 0, the recipe until 2026-12-18)",
+    # adopted for one study run and reverted (docs/study.md, "A fall that costs"): at 400 iterations the action std ran away
+    **on_seeds("fall_cost", FALL_COST, "a fall costs 4 (the paper's termination term at -200 x dt; was 0)",
                seeds=(0, 1, 2, 3)),
     # at --iterations 200 these two cost what the study's 512 robots x 400 iterations cost
     **on_seeds("envs1024", ENVS_1024, "1024 robots per iteration (was 512): a PPO batch twice as large"),

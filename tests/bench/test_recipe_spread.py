@@ -38,7 +38,7 @@ def test_each_variant_changes_only_its_knob(tmp_path, limb):
     # the clearance target is DEFAULTS' 0.06 m, written out in the variant: only the weight changes
     expected |= {f"clearance{s}": [".rewards.scales.feet_clearance"] for s in ("", "_seed1", "_seed2", "_seed3")}
     expected |= {f"entropy{s}": [".train.algorithm.entropy_coef"] for s in ("", "_seed1", "_seed2", "_seed3")}
-    expected |= {f"no_fall_cost{s}": [".rewards.scales.termination"] for s in ("", "_seed1", "_seed2", "_seed3")}
+    expected |= {f"fall_cost{s}": [".rewards.scales.termination"] for s in ("", "_seed1", "_seed2", "_seed3")}
     for name, (seed, toml, _) in b.VARIANTS.items():
         f = tmp_path / f"{name}.toml"
         f.write_text(f'extends = "{limb}"\n{toml}\n')
@@ -67,6 +67,6 @@ def test_a_run_trained_with_another_config_is_refused(tmp_path):
 
 def test_the_stamp_follows_the_config():
     b = _bench()
-    assert b.recipe_stamp("bennett", "seed0") != b.recipe_stamp("bennett", "no_fall_cost")
+    assert b.recipe_stamp("bennett", "seed0") != b.recipe_stamp("bennett", "fall_cost")
     assert b.recipe_stamp("bennett", "seed0") != b.recipe_stamp("bennett", "seed1")
     assert b.recipe_stamp("bennett", "seed0") == b.recipe_stamp("bennett", "seed0")

@@ -16,8 +16,6 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-# the legged configs' fall cost came after the golden figures were recorded: the cases keep the weight they had
-RECORDED_WITH = {"rewards": {"scales": {"termination": 0.0}}}
 # every reward term that the limb configs leave at 0, switched on to put each into the golden figures
 ALL_TERMS_ON = {"termination": -1.0, "torques": -1e-4, "dof_vel": -1e-4, "base_height": -1.0,
                 "feet_stumble": -0.1, "stand_still": -0.1, "dof_pos_limits": -1.0, "dof_vel_limits": -0.1,
@@ -30,14 +28,14 @@ CASES: dict[str, dict] = {
         "init": {"joint_noise": 0.05, "yaw_range": 0.5},
         "termination": {"max_tilt_cos": 0.97},  # about 14 deg of tilt ends an episode: some do
         "randomization": {"push_interval_s": 0.2, "model_variants": 4},
-        "commands": {"resampling_time": 0.3}, **RECORDED_WITH}),
+        "commands": {"resampling_time": 0.3}}),
     # heightfield: height samples, the curriculum (robots start up to level 2), spawn offsets
     "bennett_course_types": dict(limb="bennett", steps=40, action_std=0.5, over={
         "env": {"num_envs": 3, "episode_length_s": 0.4},
         "terrain": {"kind": "course-types", "levels": 3, "columns": 3, "tile_size": 4.0, "border": 1.0,
                     "measure_heights": True, "max_init_level": 2, "seed": 3},
         "termination": {"min_base_height": 0.28, "base_contact": False},
-        "randomization": {"model_variants": 2}, **RECORDED_WITH}),
+        "randomization": {"model_variants": 2}}),
     # no noise, no randomization, yaw-rate commands, large actions (falls), every reward term weighted,
     # and the termination penalty after the positive-reward clip
     "planar_flat_clean_all_terms": dict(limb="planar", steps=50, action_std=3.0, over={
