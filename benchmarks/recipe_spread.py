@@ -72,6 +72,11 @@ def checkpoint(root: Path, name: str, iterations: int) -> Path:
     return root / name / "run" / "checkpoints" / f"model_{iterations}.pt"
 
 
+def variant_toml(limb: str, name: str) -> str:
+    """The variant's config file: its TOML lines over the limb's config."""
+    return f'extends = "{limb}"\n{VARIANTS[name][1]}\n'
+
+
 def recipe_stamp(limb: str, name: str) -> str:
     """What a variant's run is trained with: the merged config of its TOML over the limb's, and its seed."""
     import hashlib
@@ -79,16 +84,15 @@ def recipe_stamp(limb: str, name: str) -> str:
 
     from linkforge.rl.config import load_config
 
-    seed, toml, _ = VARIANTS[name]
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "config.toml"
-        f.write_text(f'extends = "{limb}"\n{toml}\n')
+        f.write_text(variant_toml(limb, name))
         cfg = load_config(limb, path=f)
-    return hashlib.sha256(json.dumps([cfg, seed], sort_keys=True).encode()).hexdigest()
+    return hashlib.sha256(json.dumps([cfg, VARIANTS[name][0]], sort_keys=True).encode()).hexdigest()
 
 
 def train(limb: str, name: str, root: Path, iterations: int) -> subprocess.Popen | None:
-    seed, toml, _ = VARIANTS[name]
+    seed = VARIANTS[name][0]
     d = root / name
     stamp = recipe_stamp(limb, name)
     if (d / "run").exists():  # reuse a run only if the configs it was trained with are today's
@@ -99,7 +103,7 @@ def train(limb: str, name: str, root: Path, iterations: int) -> subprocess.Popen
     if checkpoint(root, name, iterations).exists():
         return None
     d.mkdir(parents=True, exist_ok=True)
-    (d / "config.toml").write_text(f'extends = "{limb}"\n{toml}\n')
+    (d / "config.toml").write_text(variant_toml(limb, name))
     (d / "recipe.sha256").write_text(stamp + "\n")
     cmd = [str(BIN / "linkforge"), "train", "--limb", limb, "--terrain", "course-types", "--init-from",
            f"examples/policies/{limb}", "--iterations", str(iterations), "--save-interval", "50", "--seed",
