@@ -3,8 +3,11 @@
 Stages, each skipped when up to date (linkforge.bench.stages):
   build/<limb>    the preset robot's MJCF (linkforge build --formats mjcf) into build/<limb>/
   train/<limb>    PPO on the configured terrain into train/<limb>/ (an interrupted run resumes from
-                  its last checkpoint, since the rl runner checkpoints atomically)
-  traverse        the traverse benchmark with the trained policies into traverse/
+                  its last checkpoint, since the rl runner checkpoints atomically); with
+                  `select.candidates` K > 1, also train/<limb>_seed<S> on the next K - 1 seeds
+  select/<limb>   (K > 1) every candidate on validation courses held out from the benchmark; the one
+                  completing the most is what the benchmark scores (linkforge.bench.selection)
+  traverse        the traverse benchmark with the trained (chosen) policies into traverse/
   wheel           (when enabled) build + train the wheel-leg robot, then the wheel benchmark
   report          report.md: the traverse report, the wheel table, and how the study was run
 
@@ -29,6 +32,14 @@ from pathlib import Path
 import tomllib
 
 from linkforge.bench.errors import BenchError
+from linkforge.bench.selection import (
+    DEFAULT_SELECT,
+    candidate_runs,
+    chosen_policy,
+    selection_stage,
+    selection_table,
+    validate_select,
+)
 from linkforge.bench.stages import Stage, hash_json, hash_outputs, run_stages
 from linkforge.bench.steering import HEADING_GAIN
 from linkforge.export.writer import read_json_or_none, write_atomic
@@ -48,7 +59,7 @@ PRESETS: dict = {
             "terrain": "course-types",  # held out from the course: linkforge.terrain.grid
             "model": "closed",
             "envs": 512,  # the rl package's per-limb configs (sized for 2 cores)
-            "iterations": 400,  # ~25 min per limb on 2 cores: the three limbs and the benchmark in < 2 h
+            "iterations": 400,  # ~23 min per run on one of 2 cores: 2 runs x 3 limbs, selection, benchmark < 2 h
             "backend": "mujoco",
             "device": "cpu",
             # warm start: "shipped" fine-tunes examples/policies/<limb> (the flat-terrain policies), a
@@ -60,6 +71,9 @@ PRESETS: dict = {
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
                      "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN,
                      "heldout_seeds": [1, 2]},
+        # two training runs per limb (seeds 0 and 1); the validation courses pick one (one run is one
+        # draw: linkforge.bench.selection)
+        "select": dict(DEFAULT_SELECT, candidates=2),
         "wheel": {"enabled": False, "terrain": "rough", "iterations": 300, "robots": 10, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -82,6 +96,7 @@ PRESETS: dict = {
         "traverse": {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0,
                      "stall_time": 20.0, "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN,
                      "heldout_seeds": [1, 2]},
+        "select": dict(DEFAULT_SELECT),
         "wheel": {"enabled": True, "terrain": "rough", "iterations": 1500, "robots": 30, "speed": 0.6,
                   "duration": 10.0, "difficulty": 0.4},
     },
@@ -180,6 +195,7 @@ def _validate(cfg: dict) -> None:
     hg = cfg["traverse"].get("heading_gain", HEADING_GAIN)
     if not (isinstance(hg, (int, float)) and not isinstance(hg, bool) and 0 < hg <= 20):
         raise BenchError(f"traverse heading_gain = {hg!r} is invalid: it must lie in (0, 20] /s")
+    validate_select(cfg)
 
 
 # --------------------------------------------------------------------------------------- stages
@@ -213,14 +229,18 @@ def init_source(tcfg: dict, limb: str) -> Path | None:
 
 
 def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool = False,
-                 nthread: int | None = None) -> Stage:
+                 nthread: int | None = None, candidate: int = 0) -> Stage:
     """nthread: the run's torch and MuJoCo threads (None: the config's); not an input, since a run's
-    result does not depend on it."""
+    result does not depend on it. candidate k trains on seed + k into train/<limb>_seed<seed + k>
+    (k = 0: train/<limb>)."""
+    from linkforge.bench.selection import run_name
     from linkforge.rl.checkpoints import latest_checkpoint
 
-    run_dir = root / "train" / limb
+    name = run_name(limb, candidate, int(cfg["seed"]))
+    seed = int(cfg["seed"]) + candidate
+    run_dir = root / "train" / name
     iters = int(tcfg["iterations"])
-    ckpt = f"train/{limb}/checkpoints/model_{iters}.pt"
+    ckpt = f"train/{name}/checkpoints/model_{iters}.pt"
     build_name = f"build/{limb}"
     init = init_source(tcfg, limb)
 
@@ -230,7 +250,7 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
         from linkforge.rl.warmstart import weights_file
 
         return {"train": {k: v for k, v in tcfg.items() if k != "limb"},
-                "limb_overrides": tcfg.get("limb", {}).get(limb, {}), "seed": cfg["seed"],
+                "limb_overrides": tcfg.get("limb", {}).get(limb, {}), "seed": seed,
                 # the robot, not the bytes of its build: a study resumed on another CPU keeps its trainings
                 "robot": fingerprint_key(model_fingerprint(root / build_name / "mjcf" / "robot.xml")),
                 "init_from": sha256_file(weights_file(init)) if init is not None else None}
@@ -248,7 +268,7 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
         if not resume:
             write_atomic(marker, json.dumps({"inputs": want}) + "\n")
         else:
-            say(f"train/{limb}: resuming from {latest_checkpoint(run_dir).name}")
+            say(f"train/{name}: resuming from {latest_checkpoint(run_dir).name}")
         over = _merge(tcfg.get("overrides", {}), tcfg.get("limb", {}).get(limb, {}))
         if nthread is not None:
             over = _merge(over, {"env": {"nthread": int(nthread)}})
@@ -256,25 +276,25 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
         def cb(st):
             i = st["iteration"]
             if i == 1 or i % 10 == 0 or i == st["end"]:
-                say(f"train/{limb}: iteration {i}/{st['end']}, reward {st['mean_reward']:.3g}, "
+                say(f"train/{name}: iteration {i}/{st['end']}, reward {st['mean_reward']:.3g}, "
                     f"{st['total_steps_per_s']:.0f} steps/s")
 
         train(limb=limb, model=tcfg["model"], terrain=tcfg["terrain"], envs=int(tcfg["envs"]), iterations=iters,
-              backend=tcfg["backend"], device=tcfg["device"], seed=int(cfg["seed"]), out=run_dir, resume=resume,
+              backend=tcfg["backend"], device=tcfg["device"], seed=seed, out=run_dir, resume=resume,
               overrides=over, callback=cb, cache_dir=root / "cache", init_from=None if resume else init)
 
-    child = (_train_in_process, (str(root), cfg, limb, fresh))
-    return Stage(f"train/{limb}", inputs, [ckpt, f"train/{limb}/config.json"], run, child=child)
+    child = (_train_in_process, (str(root), cfg, limb, fresh, candidate))
+    return Stage(f"train/{name}", inputs, [ckpt, f"train/{name}/config.json"], run, child=child)
 
 
-def _train_in_process(root: str, cfg: dict, limb: str, fresh: bool, threads: int = 1) -> None:
+def _train_in_process(root: str, cfg: dict, limb: str, fresh: bool, candidate: int = 0, threads: int = 1) -> None:
     """A train stage run in its own process (run_stages with jobs > 1) on `threads` threads (0: the config's)."""
     import sys
 
     def say(msg):
         print(msg, file=sys.stderr, flush=True)
 
-    _train_stage(Path(root), cfg, limb, cfg["train"], say, fresh, nthread=threads or None).run()
+    _train_stage(Path(root), cfg, limb, cfg["train"], say, fresh, nthread=threads or None, candidate=candidate).run()
 
 
 def _traverse_stage(root: Path, cfg: dict, course_seed: int | None = None) -> Stage:
@@ -286,8 +306,9 @@ def _traverse_stage(root: Path, cfg: dict, course_seed: int | None = None) -> St
         tv["course_seed"] = int(course_seed)
     tv.pop("heldout_seeds", None)  # the seed list is not an input of one benchmark
     folder = f"traverse_seed{course_seed}" if held_out else "traverse"
-    iters = int(cfg["train"]["iterations"])
-    pols = {limb: f"train/{limb}/checkpoints/model_{iters}.pt" for limb in cfg["limbs"]}
+
+    def pols():  # read when the stage runs: select/<limb> (before it) may have chosen another run
+        return {limb: chosen_policy(root, cfg, limb) for limb in cfg["limbs"]}
 
     def inputs():
         from linkforge import __version__
@@ -298,12 +319,12 @@ def _traverse_stage(root: Path, cfg: dict, course_seed: int | None = None) -> St
         # collision model reruns the benchmark
         course = course_doc(CourseSpec(seed=int(tv.get("course_seed", COURSE_SEED))))
         return {"traverse": tv, "seed": cfg["seed"], "version": __version__, "course": course,
-                "policies": {k: hash_outputs(root, [v]) for k, v in pols.items()}}
+                "policies": {k: hash_outputs(root, [v]) for k, v in pols().items()}}
 
     def run():
         from linkforge.bench.traverse import run_traverse
 
-        run_traverse(limbs=list(cfg["limbs"]), policies={k: root / v for k, v in pols.items()},
+        run_traverse(limbs=list(cfg["limbs"]), policies={k: root / v for k, v in pols().items()},
                      robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
                      out=root / folder, time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
                      stall_time=float(tv.get("stall_time", 20.0)), course_seed=int(tv.get("course_seed", COURSE_SEED)),
@@ -351,7 +372,11 @@ def _report_stage(root: Path, cfg: dict) -> Stage:
 def stages_for(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
     """The study's stages in order; fresh: training starts over instead of resuming a checkpoint."""
     st = [_build_stage(root, limb) for limb in cfg["limbs"]]
-    st += [_train_stage(root, cfg, limb, cfg["train"], say, fresh) for limb in cfg["limbs"]]
+    k = int(cfg["select"]["candidates"])
+    st += [_train_stage(root, cfg, limb, cfg["train"], say, fresh, candidate=c) for limb in cfg["limbs"]
+           for c in range(k)]
+    if k > 1:
+        st += [selection_stage(root, cfg, limb) for limb in cfg["limbs"]]
     st.append(_traverse_stage(root, cfg))
     st += [_traverse_stage(root, cfg, int(n)) for n in cfg["traverse"].get("heldout_seeds", [])]
     if cfg["wheel"]["enabled"]:
@@ -375,8 +400,8 @@ def _stamps(root: Path) -> dict[str, dict]:
 def _concurrency_note(stamps: dict[str, dict], cfg: dict) -> str:
     """Whether the training stages' last runs overlapped in time (the spans their stamps record)."""
     spans = []
-    for limb in cfg["limbs"]:
-        ran = stamps.get(f"train/{limb}", {}).get("ran_unix")
+    for run, _ in [r for limb in cfg["limbs"] for r in candidate_runs(cfg, limb)]:
+        ran = stamps.get(f"train/{run}", {}).get("ran_unix")
         if isinstance(ran, list) and len(ran) == 2:
             spans.append((float(ran[0]), float(ran[1])))
     # the most running at one moment: at each start, the spans that began by then and had not ended
@@ -391,8 +416,8 @@ def _training_table(root: Path, cfg: dict) -> list[str]:
     robots reached (mean over robots; level L of the config's `levels` has difficulty L / levels)."""
     lines = ["## Training", "", "| limb | iterations | robots | robot-steps | wall time (s) | mean terrain level "
              "(of levels 0..L-1) | mean episode (steps) |", "|---|---|---|---|---|---|---|"]
-    limbs = list(cfg["limbs"]) + (["bennett-wheel"] if cfg["wheel"]["enabled"] else [])
-    for limb in limbs:
+    limbs = [r for limb in cfg["limbs"] for r, _ in candidate_runs(cfg, limb)]
+    for limb in limbs + (["bennett-wheel"] if cfg["wheel"]["enabled"] else []):
         run = root / "train" / limb
         st, rc = read_json_or_none(run / "status.json"), read_json_or_none(run / "config.json")
         if st is None or rc is None:
@@ -459,6 +484,7 @@ def render_study(root: Path, cfg: dict) -> str:
         lines.append(f"| {k} | {v:.0f} |")
     lines.append("")
     lines += _training_table(root, cfg)
+    lines += selection_table(root, cfg)
     lines += _heldout_table(root, cfg)
     for part in ("traverse", "wheel"):
         f = root / part / "report.md"

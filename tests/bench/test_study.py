@@ -15,6 +15,9 @@ TINY = """
 directions = ["forward"]
 time_limit = 1.0
 heldout_seeds = [1]
+
+[select]
+candidates = 1
 """
 
 
@@ -191,3 +194,59 @@ def test_two_trainings_at_once_train_what_one_at_a_time_trains(tmp_path):
             assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a), (limb, part)
     with pytest.raises(BenchError, match="jobs = 0"):
         load_study_config(jobs=0)
+
+
+SELECT_TINY = """
+[traverse]
+directions = ["forward"]
+time_limit = 1.0
+heldout_seeds = []
+
+[select]
+candidates = 2
+course_seeds = [7]
+"""
+
+
+@pytest.mark.slow
+def test_the_study_trains_candidates_and_benchmarks_the_one_chosen_on_validation_courses(tmp_path):
+    """select.candidates = 2: each limb trains on two seeds, both are scored on the validation course
+    (never the benchmark's), and the traverse benchmark runs the chosen checkpoint."""
+    cfg_file = tmp_path / "tiny.toml"
+    cfg_file.write_text(SELECT_TINY)
+    c = load_study_config(preset="cpu", path=cfg_file, limbs="bennett", iterations=1, envs=4, robots=2)
+    c["train"]["terrain"] = "flat"
+    out = tmp_path / "study"
+    s = _status(run_study(c, out))
+    assert s == {"build/bennett": "ran", "train/bennett": "ran", "train/bennett_seed1": "ran", "select/bennett": "ran",
+                 "traverse": "ran", "report": "ran"}
+    assert json.loads((out / "train/bennett_seed1/config.json").read_text())["env"]["seed"] == 1
+    sel = json.loads((out / "select/bennett/selection.json").read_text())
+    assert [x["run"] for x in sel["candidates"]] == ["train/bennett", "train/bennett_seed1"]
+    for x in sel["candidates"]:
+        res = json.loads((out / f"select/bennett/{x['run'].split('/')[1]}_course7/results.json").read_text())
+        assert res["course"]["seed"] == 7
+        assert x["completed"] == {"7": {"forward": res["runs"]["bennett/forward"]["summary"]["completed"]}}
+    best = max(sel["candidates"], key=lambda x: x["total"])  # the first of a tie: max keeps the first
+    assert sel["chosen"] == best["checkpoint"]
+    trav = json.loads((out / "traverse/results.json").read_text())
+    assert trav["course"]["seed"] == COURSE_SEED
+    assert trav["runs"]["bennett/forward"]["policy"].endswith(best["checkpoint"])
+    report = (out / "report.md").read_text()
+    assert "## Training-run selection" in report and "| bennett | `train/bennett_seed1` | 1 |" in report
+    assert set(_status(run_study(c, out)).values()) == {"skipped"}
+
+
+def test_the_choice_and_the_validation_courses(tmp_path):
+    from linkforge.bench.selection import choose
+
+    assert choose([3, 5, 5]) == 1 and choose([0, 0]) == 0 and choose([7]) == 0
+    bad = tmp_path / "bad.toml"
+    for toml, key in (("[select]\ncandidates = 0\n", "candidates = 0"),
+                      ("[select]\ncandidates = 2\ncourse_seeds = []\n", "course_seeds"),
+                      ("[select]\ncourse_seeds = [7, 7]\n", "course_seeds"),
+                      ("[select]\ncandidates = 2\ncourse_seeds = [0, 7]\n", "course seed 0 is one the benchmark"),
+                      ("[select]\ncourse_seeds = [2]\n", "course seed 2 is one the benchmark")):
+        bad.write_text(toml)
+        with pytest.raises(BenchError, match=key):
+            load_study_config(path=bad)
