@@ -33,3 +33,23 @@ def test_the_study_policies_are_todays_robot_and_walk_the_course(limb, bench_cac
     assert out["model_matches_policy"] is True  # trained on the robot.xml today's build writes
     gained = out["pos"][-1, :, 0] - out["pos"][0, :, 0]
     assert (gained > 2.0).all(), gained  # 4 s at 1 m/s on the course's first flat block
+
+
+def test_the_committed_policies_are_the_runs_the_validation_courses_chose():
+    """Each limb's committed policy is the training run its selection chose, on validation courses that
+    none of the report's course seeds is."""
+    study = json.loads((STUDY / "study.json").read_text())
+    scored = {study["traverse"]["course_seed"], *study["traverse"]["heldout_seeds"]}
+    results = json.loads((STUDY / "traverse" / "results.json").read_text())
+    assert study["select"]["candidates"] == 2
+    for limb in LIMBS:
+        sel = json.loads((STUDY / "select" / limb / "selection.json").read_text())
+        assert sel["course_seeds"] == study["select"]["course_seeds"] and not scored & set(sel["course_seeds"])
+        assert len(sel["candidates"]) == 2
+        chosen = next(c for c in sel["candidates"] if c["checkpoint"] == sel["chosen"])
+        assert chosen is next(c for c in sel["candidates"] if c["total"] == max(x["total"] for x in sel["candidates"]))
+        for c in sel["candidates"]:  # each total is the sum of its validation benchmarks' completions
+            assert c["total"] == sum(n for per in c["completed"].values() for n in per.values())
+        assert json.loads((STUDY / "policies" / limb / "config.json").read_text())["env"]["seed"] == chosen["training_seed"]
+        for d in ("forward", "sideways"):
+            assert results["runs"][f"{limb}/{d}"]["policy"].endswith(sel["chosen"])
