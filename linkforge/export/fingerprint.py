@@ -10,7 +10,12 @@ until linkforge.mesh.solids.ceil_count, a bar's division count flipped and moved
 masses, principal inertias, body and inertial frames' positions, joint axes and ranges, geom sizes
 (sorted, so a box's equivalent orientations agree), actuator gears and limits and the loop-closure
 data, compared at a relative tolerance of `RTOL` (1e-3: a link 0.1% heavier, a part 0.1 mm off on a
-10 cm link, is another robot; 1e-5 is not).
+10 cm link, is another robot; 1e-5 is not). Geoms that collide with nothing (contype and conaffinity 0:
+the visual meshes) are left out of the geom comparison: they carry no mass of their own here (the
+bodies' masses and inertias are compared) and touch nothing, and a printable link's tessellation may
+move its mesh frame by 0.4 mm between CPUs (the spherical link2 on an AMD EPYC against the machine
+its flat policy was trained on). `GEOM_MASK` records which geoms collide; a fingerprint recorded
+before it existed is compared with the mask of the other side.
 """
 
 from __future__ import annotations
@@ -23,6 +28,8 @@ RTOL = 1e-3
 ATOL = 1e-6  # m, kg, rad: below this a quantity counts as zero
 ATOL_INERTIA = 1e-10  # kg m^2 (a 5 g ball toe: 4.5e-7)
 COUNTS = ("nbody", "njnt", "ngeom", "nu", "neq", "nq", "nv")
+GEOM_MASK = "geom_collides"  # 1 for a geom that collides with something, 0 for a visual one
+PER_GEOM = ("geom_pos", "geom_size")
 
 
 def _atol(key: str) -> float:
@@ -54,6 +61,7 @@ def model_fingerprint(xml_path) -> dict:
     m = mujoco.MjModel.from_xml_path(str(Path(xml_path)))
     out: dict = {k: int(getattr(m, k)) for k in COUNTS}
     out.update({k: np.asarray(v, float).tolist() for k, v in _arrays(m).items()})
+    out[GEOM_MASK] = [int(c or a) for c, a in zip(m.geom_contype, m.geom_conaffinity)]
     return out
 
 
@@ -62,11 +70,17 @@ def fingerprint_differences(a: dict, b: dict) -> list[str]:
     diffs = [f"{k} {a.get(k)} != {b.get(k)}" for k in COUNTS if a.get(k) != b.get(k)]
     if diffs:
         return diffs
-    for k in sorted(set(a) - set(COUNTS) | set(b) - set(COUNTS)):
+    masks = [np.asarray(fp[GEOM_MASK], bool) for fp in (a, b) if GEOM_MASK in fp]
+    if len(masks) == 2 and (masks[0] != masks[1]).any():
+        return [f"{GEOM_MASK}: the colliding geoms differ ({int((masks[0] != masks[1]).sum())} geoms)"]
+    keep = masks[0] if masks else None
+    for k in sorted(set(a) - set(COUNTS) - {GEOM_MASK} | set(b) - set(COUNTS) - {GEOM_MASK}):
         if k not in a or k not in b:
             diffs.append(f"{k} recorded on one side only")
             continue
         x, y = np.asarray(a[k], float), np.asarray(b[k], float)
+        if k in PER_GEOM and keep is not None and x.shape == y.shape and len(x) == len(keep):
+            x, y = x[keep], y[keep]  # the visual geoms are not compared
         if x.shape != y.shape:
             diffs.append(f"{k} shape {x.shape} != {y.shape}")
             continue
@@ -89,5 +103,5 @@ def fingerprint_key(fp: dict) -> str:
         a = np.where(np.abs(a) < _atol(k), 0.0, a)
         return [float(f"{x:.3e}") for x in a.ravel()] + [list(a.shape)]
 
-    doc = {k: (v if k in COUNTS else r(k, v)) for k, v in sorted(fp.items())}
+    doc = {k: (v if k in COUNTS else r(k, v)) for k, v in sorted(fp.items()) if k != GEOM_MASK}
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()

@@ -39,3 +39,29 @@ def test_a_changed_robot_has_another_fingerprint(tmp_path):
     assert fingerprint_differences(a, c) == [f"nbody {a['nbody']} != {a['nbody'] + 1}"]
     build(for_limb("spherical"), tmp_path / "s", formats="mjcf")
     assert fingerprint_differences(a, model_fingerprint(tmp_path / "s/mjcf/robot.xml"))
+
+
+def test_a_visual_mesh_moved_is_the_same_robot_and_a_colliding_geom_moved_is_not(tmp_path):
+    """Visual geoms touch nothing and carry no mass of their own (the bodies' masses are compared): a
+    link's tessellation that moves its visual mesh by 0.4 mm between CPUs is the same robot."""
+    build(for_limb("spherical"), tmp_path / "s", formats="mjcf")
+    a = model_fingerprint(tmp_path / "s/mjcf/robot.xml")
+    mask = np.asarray(a["geom_collides"], bool)
+    assert mask.any() and (~mask).any()  # the build has both kinds
+    visual, colliding = int(np.flatnonzero(~mask)[0]), int(np.flatnonzero(mask)[0])
+
+    def moved(i):
+        pos = np.asarray(a["geom_pos"], float)
+        pos[i] += 0.0004 + 0.01 * np.abs(pos[i])
+        return dict(a, geom_pos=pos.tolist())
+
+    assert fingerprint_differences(a, moved(visual)) == []
+    assert any(d.startswith("geom_pos") for d in fingerprint_differences(a, moved(colliding)))
+    # a fingerprint recorded before the mask existed is compared with the other side's mask
+    old = {k: v for k, v in moved(visual).items() if k != "geom_collides"}
+    assert fingerprint_differences(old, a) == [] and fingerprint_differences(a, old) == []
+    old = {k: v for k, v in moved(colliding).items() if k != "geom_collides"}
+    assert fingerprint_differences(old, a) != []
+    flipped = dict(a, geom_collides=[1 - int(x) for x in a["geom_collides"]])
+    assert fingerprint_differences(a, flipped)[0].startswith("geom_collides")
+    assert fingerprint_key(old) != fingerprint_key(a)  # the key still sees every geom: a study's stamp is strict
