@@ -74,7 +74,7 @@ def fingerprint_differences(a: dict, b: dict) -> list[str]:
     if len(masks) == 2 and (masks[0] != masks[1]).any():
         return [f"{GEOM_MASK}: the colliding geoms differ ({int((masks[0] != masks[1]).sum())} geoms)"]
     keep = masks[0] if masks else None
-    for k in sorted(set(a) - set(COUNTS) - {GEOM_MASK} | set(b) - set(COUNTS) - {GEOM_MASK}):
+    for k in sorted((set(a) | set(b)) - set(COUNTS) - {GEOM_MASK}):
         if k not in a or k not in b:
             diffs.append(f"{k} recorded on one side only")
             continue
