@@ -94,14 +94,20 @@ def fingerprint_differences(a: dict, b: dict) -> list[str]:
 def fingerprint_key(fp: dict) -> str:
     """A hash of the fingerprint at 4 significant digits (every |x| below the tolerance's floor as 0), for
     what needs equality rather than a tolerance (a study stage's inputs): a build on another CPU gives the
-    same key unless a number sits on a rounding boundary to within its last bits."""
+    same key unless a number sits on a rounding boundary to within its last bits. As in the comparison,
+    the visual geoms' frames and sizes are left out (the mask itself is hashed): a study folder carried to
+    a CPU whose tessellation moves a visual mesh keeps its trainings."""
     import hashlib
     import json
 
+    keep = np.asarray(fp[GEOM_MASK], bool) if GEOM_MASK in fp else None
+
     def r(k, v):
         a = np.asarray(v, float)
+        if k in PER_GEOM and keep is not None and len(a) == len(keep):
+            a = a[keep]
         a = np.where(np.abs(a) < _atol(k), 0.0, a)
         return [float(f"{x:.3e}") for x in a.ravel()] + [list(a.shape)]
 
-    doc = {k: (v if k in COUNTS else r(k, v)) for k, v in sorted(fp.items()) if k != GEOM_MASK}
+    doc = {k: (v if k in COUNTS or k == GEOM_MASK else r(k, v)) for k, v in sorted(fp.items())}
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()

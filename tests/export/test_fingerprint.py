@@ -64,4 +64,7 @@ def test_a_visual_mesh_moved_is_the_same_robot_and_a_colliding_geom_moved_is_not
     assert fingerprint_differences(old, a) != []
     flipped = dict(a, geom_collides=[1 - int(x) for x in a["geom_collides"]])
     assert fingerprint_differences(a, flipped)[0].startswith("geom_collides")
-    assert fingerprint_key(old) != fingerprint_key(a)  # the key (a study stage's input) is not relaxed by the mask
+    # the key (a study stage's input, always computed from a fresh build) leaves the visual geoms out too
+    assert fingerprint_key(moved(visual)) == fingerprint_key(a)
+    assert fingerprint_key(moved(colliding)) != fingerprint_key(a)
+    assert fingerprint_key(flipped) != fingerprint_key(a)
