@@ -12,10 +12,12 @@ masses, principal inertias, body and inertial frames' positions, joint axes and 
 data, compared at a relative tolerance of `RTOL` (1e-3: a link 0.1% heavier, a part 0.1 mm off on a
 10 cm link, is another robot; 1e-5 is not). Geoms that collide with nothing (contype and conaffinity 0:
 the visual meshes) are left out of the geom comparison: they carry no mass of their own here (the
-bodies' masses and inertias are compared) and touch nothing, and a printable link's tessellation may
-move its mesh frame by 0.4 mm between CPUs (the spherical link2 on an AMD EPYC against the machine
-its flat policy was trained on). `GEOM_MASK` records which geoms collide; a fingerprint recorded
-before it existed is compared with the mask of the other side.
+bodies' masses and inertias are compared) and touch nothing. Their compiled frames were not
+machine-independent before the MJCF asked for exact mesh inertia (linkforge.export.mjcf): MuJoCo's
+legacy mesh inertia moved the spherical link2's frame by 0.4 mm when another CPU's last bits
+retriangulated the same solid, and the shipped policies' fingerprints were recorded with those
+frames. `GEOM_MASK` records which geoms collide; a fingerprint recorded before it existed is compared
+with the mask of the other side.
 """
 
 from __future__ import annotations

@@ -156,7 +156,12 @@ def robot_xml(model: RobotModel, meshdir: str = "assets") -> ET.Element:
     if model.meshes:
         asset = ET.SubElement(root, "asset")
         for name in sorted(model.meshes):
-            ET.SubElement(asset, "mesh", name=name, file=f"{name}.stl")
+            # "exact": the mesh frame at the solid's true centroid. MuJoCo's default ("legacy") sums
+            # unsigned tetrahedron volumes about the vertex mean, which is wrong for a non-convex part
+            # (a spherical link2 frame 36 mm from its centroid) and moves with the triangulation: two
+            # tessellations of one printed link, the same solid to 2e-8 m, put it 0.4 mm apart. The
+            # bodies' masses are their <inertial> elements either way; every mesh here is watertight.
+            ET.SubElement(asset, "mesh", name=name, file=f"{name}.stl", inertia="exact")
     wb = ET.SubElement(root, "worldbody")
     top = model.root
     T0 = np.eye(4)

@@ -68,3 +68,31 @@ def test_a_visual_mesh_moved_is_the_same_robot_and_a_colliding_geom_moved_is_not
     assert fingerprint_key(moved(visual)) == fingerprint_key(a)
     assert fingerprint_key(moved(colliding)) != fingerprint_key(a)
     assert fingerprint_key(flipped) != fingerprint_key(a)
+
+
+def test_a_retriangulated_printed_link_keeps_its_mesh_frame(tmp_path):
+    """The MJCF asks MuJoCo for the meshes' exact mass properties: with its default ("legacy", unsigned
+    tetrahedra about the vertex mean) a non-convex link's mesh frame moves with the triangulation, and
+    one ulp of trig (another CPU) retriangulates the spherical link2: the same solid, its frame 0.4 mm
+    away. With exact properties the compiled frames agree, visual geoms included."""
+    import mujoco
+    import trimesh
+
+    design = for_limb("spherical")
+    build(design, tmp_path / "a", formats="mjcf")
+    rng = np.random.default_rng(3)  # a draw of last bits that retriangulates link2 (1474 -> 1454 vertices)
+    names = ("sin", "cos", "tan", "arcsin", "arccos", "arctan2", "arctan")
+    orig = {n: getattr(np, n) for n in names}
+    try:
+        for n in names:
+            setattr(np, n, other_cpu(orig[n], rng))
+        build(design, tmp_path / "b", formats="mjcf")
+    finally:
+        for n in names:
+            setattr(np, n, orig[n])
+    la, lb = (trimesh.load(tmp_path / s / "mjcf/assets/link2_visual0.stl") for s in "ab")
+    assert len(la.vertices) != len(lb.vertices)  # the test means something only if the tessellation moved
+    assert abs(la.volume / lb.volume - 1) < 1e-9  # ... and the solid did not
+    ma, mb = (mujoco.MjModel.from_xml_path(str(tmp_path / s / "mjcf/robot.xml")) for s in "ab")
+    assert np.abs(ma.geom_pos - mb.geom_pos).max() < 1e-6
+    assert np.abs(ma.geom_size - mb.geom_size).max() < 1e-6
