@@ -66,6 +66,17 @@ def mean_ci_columns(values: np.ndarray, confidence: float = 0.95) -> dict[str, n
     }
 
 
+def completion_p(a: int, b: int, n: int) -> float:
+    """Two-sided Fisher exact p of a robots of n completing against b of n: how often two runs of n
+    robots at one completion rate differ at least this much."""
+    from scipy.stats import fisher_exact
+
+    for name, v in (("a", a), ("b", b)):
+        if not (isinstance(v, (int, np.integer)) and 0 <= v <= n):
+            raise BenchError(f"completed {name} = {v!r} is invalid: it must be an integer in [0, {n}]")
+    return float(fisher_exact([[a, n - a], [b, n - b]])[1])
+
+
 def saving(reference: Estimate, candidate: Estimate) -> float:
     """Relative saving of candidate over reference, 1 - candidate/reference (NaN if undefined)."""
     if not (math.isfinite(reference.mean) and math.isfinite(candidate.mean)) or reference.mean == 0:

@@ -439,6 +439,8 @@ HELDOUT_BOUND_PP = 10.0
 
 def _heldout_table(root: Path, cfg: dict) -> list[str]:
     """Completion on the study's course next to the same course with other rough surfaces."""
+    from linkforge.bench.aggregate import completion_p
+
     seeds = [int(n) for n in cfg["traverse"].get("heldout_seeds", [])]
     docs = {n: read_json_or_none(root / f"traverse_seed{n}" / "results.json") for n in seeds}
     docs = {n: d for n, d in docs.items() if d is not None}
@@ -449,15 +451,19 @@ def _heldout_table(root: Path, cfg: dict) -> list[str]:
     lines = ["## Held-out course seeds", "",
              f"The same policies on the same course with other rough surfaces (`linkforge bench traverse --course-seed N`; "
              f"the study's course has seed {c0}): completed robots per run, and the largest difference from the study's "
-             f"course in percentage points (bound: {HELDOUT_BOUND_PP:g}).", "",
-             "| limb | direction | course seed " + " | course seed ".join(str(x) for x in [c0, *docs]) + " | max difference (pp) | within |",
-             "|---|---|" + "---|" * (len(docs) + 3)]
+             f"course in percentage points (bound: {HELDOUT_BOUND_PP:g}). p: the smallest two-sided Fisher exact p "
+             f"of a held-out seed's completions against the study course's; above 0.05 the difference is within what "
+             f"two runs of these robots at one completion rate scatter by.", "",
+             "| limb | direction | course seed " + " | course seed ".join(str(x) for x in [c0, *docs])
+             + " | max difference (pp) | within | p |",
+             "|---|---|" + "---|" * (len(docs) + 4)]
     for key, run in base["runs"].items():
         n = run["summary"]["robots"]
         c = [run["summary"]["completed"]] + [d["runs"][key]["summary"]["completed"] for d in docs.values() if key in d["runs"]]
         diff = max(abs(x - c[0]) for x in c[1:]) * 100.0 / n if len(c) > 1 else float("nan")
+        p = min(completion_p(c[0], x, n) for x in c[1:]) if len(c) > 1 else float("nan")
         lines.append(f"| {run['limb']} | {run['direction']} | " + " | ".join(f"{x}/{n}" for x in c)
-                     + f" | {diff:.0f} | {'yes' if diff <= HELDOUT_BOUND_PP else 'no'} |")
+                     + f" | {diff:.0f} | {'yes' if diff <= HELDOUT_BOUND_PP else 'no'} | {p:.2g} |")
     return lines + [""]
 
 

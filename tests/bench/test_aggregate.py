@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from linkforge.bench.aggregate import mean_ci, mean_ci_columns, saving, summarize_run
+from linkforge.bench.aggregate import completion_p, mean_ci, mean_ci_columns, saving, summarize_run
 from linkforge.bench.errors import BenchError
 
 
@@ -55,3 +55,12 @@ def test_summarize_run_counts_only_completed_and_crossed():
     assert s["time"]["mean"] == pytest.approx(11.0)
     assert s["energy"]["mean"] == pytest.approx(110.0)
     assert s["blocks"]["a"]["crossed"] == 3 and s["blocks"]["b"]["crossed"] == 2
+
+
+def test_completion_p_is_fishers_exact_test_of_two_runs_of_robots():
+    # the committed study's spherical sideways: 8 of 30 on its course, 1 of 30 on a held-out seed
+    assert completion_p(8, 1, 30) == pytest.approx(0.0257, abs=5e-4)
+    assert completion_p(26, 22, 30) == pytest.approx(stats.fisher_exact([[26, 4], [22, 8]])[1])
+    assert completion_p(30, 30, 30) == 1.0 and completion_p(0, 30, 30) < 1e-15
+    with pytest.raises(BenchError, match="completed b = 31"):
+        completion_p(3, 31, 30)

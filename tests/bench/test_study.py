@@ -51,6 +51,8 @@ def test_study_runs_skips_and_resumes(tmp_path):
     report = (out / "report.md").read_text()
     assert "## Traverse benchmark" in report and "(traverse/trajectories.png)" in report
     assert "## Held-out course seeds" in report and "| bennett | forward |" in report.split("## Held-out")[1]
+    held = next(line for line in report.split("## Held-out")[1].splitlines() if line.startswith("| bennett | forward |"))
+    assert len(held.strip("|").split("|")) == 7  # limb, direction, two course seeds, difference, within, p
     status = json.loads((out / "train/bennett/status.json").read_text())
     row = next(line for line in report.splitlines() if line.startswith("| bennett | 1 | 4 |"))  # the training table
     assert f"{status['wall_s']:.0f}" in row
