@@ -256,6 +256,7 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
                 "init_from": sha256_file(weights_file(init)) if init is not None else None}
 
     def run():
+        from linkforge.progress import duration, time_left
         from linkforge.rl.runner import train
 
         marker = run_dir / "study_inputs.json"
@@ -273,11 +274,16 @@ def _train_stage(root: Path, cfg: dict, limb: str, tcfg: dict, say, fresh: bool 
         if nthread is not None:
             over = _merge(over, {"env": {"nthread": int(nthread)}})
 
+        first = {}  # the first iteration this process ran, and when it ended (its pace gives the time left)
+
         def cb(st):
             i = st["iteration"]
+            if not first:
+                first.update(it=i, t=time.time())
             if i == 1 or i % 10 == 0 or i == st["end"]:
+                left = duration(time_left(first["it"], i, st["end"], time.time() - first["t"]))
                 say(f"train/{name}: iteration {i}/{st['end']}, reward {st['mean_reward']:.3g}, "
-                    f"{st['total_steps_per_s']:.0f} steps/s")
+                    f"{st['total_steps_per_s']:.0f} steps/s, {left} left")
 
         train(limb=limb, model=tcfg["model"], terrain=tcfg["terrain"], envs=int(tcfg["envs"]), iterations=iters,
               backend=tcfg["backend"], device=tcfg["device"], seed=seed, out=run_dir, resume=resume,

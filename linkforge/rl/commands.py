@@ -167,6 +167,7 @@ def train(ctx, design_path, limb, type_, a, b, alpha, beta, branch, preset, whee
     from rich.table import Table
 
     from linkforge.rl.design_args import train_design
+    from linkforge.progress import duration, time_left
     from linkforge.rl.runner import train as run_train
 
     design = train_design(ctx, ctx.params)
@@ -176,19 +177,25 @@ def train(ctx, design_path, limb, type_, a, b, alpha, beta, branch, preset, whee
     console = Console(stderr=True)
     t0 = time.time()
     live = {"obj": None}
+    first = {"it": 0, "t": t0}  # where and when this process's iterations began (after the env is built)
 
     def table(st):
         t = Table(title=f"linkforge train {robot} ({model}, {terrain}) -> {out}", expand=False)
         for col in ("iter", "env steps/s", "mean reward", "ep length", "terrain lvl", "energy/ep (J)",
-                    "unstable", "falls", "elapsed"):
+                    "unstable", "falls", "elapsed", "left"):
             t.add_column(col, justify="right")
         t.add_row(f"{st['iteration']}/{st['end']}", _num(st.get("env_steps_per_s"), "{:.0f}"),
                   _num(st.get("mean_reward")), _num(st.get("mean_episode_length"), "{:.0f}"),
                   _num(st.get("terrain_level"), "{:.2f}"), _num(st.get("energy_J"), "{:.1f}"),
-                  str(st.get("unstable_total", 0)), str(st.get("falls_total", 0)), f"{time.time() - t0:.0f} s")
+                  str(st.get("unstable_total", 0)), str(st.get("falls_total", 0)), f"{time.time() - t0:.0f} s",
+                  _left(st))
         return t
 
+    def _left(st):
+        return duration(time_left(first["it"], st["iteration"], st["end"], time.time() - first["t"]))
+
     def on_start(env, trainer, total):
+        first["it"], first["t"] = int(trainer.iteration), time.time()
         console.print(f"[bold]{env.num_envs}[/] robots, {env.num_actions} actions, {env.num_obs} observations, "
                       f"policy dt {env.dt:g} s, backend {env.cfg['env']['backend']}; iteration "
                       f"{trainer.iteration} of {total}")
@@ -199,7 +206,7 @@ def train(ctx, design_path, limb, type_, a, b, alpha, beta, branch, preset, whee
                 console.print(f"it {st['iteration']}/{st['end']}  {st['env_steps_per_s']:.0f} steps/s  reward "
                               f"{_num(st.get('mean_reward'))}  len {_num(st.get('mean_episode_length'), '{:.0f}')}  "
                               f"energy {_num(st.get('energy_J'), '{:.1f}')} J  unstable {st['unstable_total']}  "
-                              f"falls {st['falls_total']}  {time.time() - t0:.0f} s")
+                              f"falls {st['falls_total']}  {time.time() - t0:.0f} s, {_left(st)} left")
             return
         if live["obj"] is None:
             live["obj"] = Live(table(st), console=console, refresh_per_second=2)
