@@ -38,6 +38,11 @@ def _atol(key: str) -> float:
     return ATOL_INERTIA if key == "body_inertia" else ATOL
 
 
+def _colliding_only(key: str, a: np.ndarray, keep) -> np.ndarray:
+    """A per-geom array without its visual geoms' rows (keep: the colliding mask, or None to keep all)."""
+    return a[keep] if key in PER_GEOM and keep is not None and len(a) == len(keep) else a
+
+
 def _arrays(m) -> dict[str, np.ndarray]:
     return {
         "body_mass": m.body_mass,
@@ -63,7 +68,7 @@ def model_fingerprint(xml_path) -> dict:
     m = mujoco.MjModel.from_xml_path(str(Path(xml_path)))
     out: dict = {k: int(getattr(m, k)) for k in COUNTS}
     out.update({k: np.asarray(v, float).tolist() for k, v in _arrays(m).items()})
-    out[GEOM_MASK] = [int(c or a) for c, a in zip(m.geom_contype, m.geom_conaffinity)]
+    out[GEOM_MASK] = [int(c or a) for c, a in zip(m.geom_contype, m.geom_conaffinity, strict=True)]
     return out
 
 
@@ -81,8 +86,8 @@ def fingerprint_differences(a: dict, b: dict) -> list[str]:
             diffs.append(f"{k} recorded on one side only")
             continue
         x, y = np.asarray(a[k], float), np.asarray(b[k], float)
-        if k in PER_GEOM and keep is not None and x.shape == y.shape and len(x) == len(keep):
-            x, y = x[keep], y[keep]  # the visual geoms are not compared
+        if x.shape == y.shape:
+            x, y = _colliding_only(k, x, keep), _colliding_only(k, y, keep)  # the visual geoms are not compared
         if x.shape != y.shape:
             diffs.append(f"{k} shape {x.shape} != {y.shape}")
             continue
@@ -105,9 +110,7 @@ def fingerprint_key(fp: dict) -> str:
     keep = np.asarray(fp[GEOM_MASK], bool) if GEOM_MASK in fp else None
 
     def r(k, v):
-        a = np.asarray(v, float)
-        if k in PER_GEOM and keep is not None and len(a) == len(keep):
-            a = a[keep]
+        a = _colliding_only(k, np.asarray(v, float), keep)
         a = np.where(np.abs(a) < _atol(k), 0.0, a)
         return [float(f"{x:.3e}") for x in a.ravel()] + [list(a.shape)]
 

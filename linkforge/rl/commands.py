@@ -166,8 +166,8 @@ def train(ctx, design_path, limb, type_, a, b, alpha, beta, branch, preset, whee
     from rich.live import Live
     from rich.table import Table
 
-    from linkforge.rl.design_args import train_design
     from linkforge.progress import duration, time_left
+    from linkforge.rl.design_args import train_design
     from linkforge.rl.runner import train as run_train
 
     design = train_design(ctx, ctx.params)

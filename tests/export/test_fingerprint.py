@@ -70,7 +70,7 @@ def test_a_visual_mesh_moved_is_the_same_robot_and_a_colliding_geom_moved_is_not
     assert fingerprint_key(flipped) != fingerprint_key(a)
 
 
-def test_a_retriangulated_printed_link_keeps_its_mesh_frame(tmp_path):
+def test_a_retriangulated_printed_link_keeps_its_mesh_frame(tmp_path, monkeypatch):
     """The MJCF asks MuJoCo for the meshes' exact mass properties: with its default ("legacy", unsigned
     tetrahedra about the vertex mean) a non-convex link's mesh frame moves with the triangulation, and
     one ulp of trig (another CPU) retriangulates the spherical link2: the same solid, its frame 0.4 mm
@@ -81,15 +81,10 @@ def test_a_retriangulated_printed_link_keeps_its_mesh_frame(tmp_path):
     design = for_limb("spherical")
     build(design, tmp_path / "a", formats="mjcf")
     rng = np.random.default_rng(3)  # a draw of last bits that retriangulates link2 (1474 -> 1454 vertices)
-    names = ("sin", "cos", "tan", "arcsin", "arccos", "arctan2", "arctan")
-    orig = {n: getattr(np, n) for n in names}
-    try:
-        for n in names:
-            setattr(np, n, other_cpu(orig[n], rng))
-        build(design, tmp_path / "b", formats="mjcf")
-    finally:
-        for n in names:
-            setattr(np, n, orig[n])
+    for name in ("sin", "cos", "tan", "arcsin", "arccos", "arctan2", "arctan"):
+        monkeypatch.setattr(np, name, other_cpu(getattr(np, name), rng))
+    build(design, tmp_path / "b", formats="mjcf")
+    monkeypatch.undo()
     la, lb = (trimesh.load(tmp_path / s / "mjcf/assets/link2_visual0.stl") for s in "ab")
     assert len(la.vertices) != len(lb.vertices)  # the test means something only if the tessellation moved
     assert abs(la.volume / lb.volume - 1) < 1e-9  # ... and the solid did not
