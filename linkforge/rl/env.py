@@ -385,23 +385,19 @@ class LinkforgeEnv(_VecEnvBase):
         ids = (self.episode_length_buf % every == 0).nonzero(as_tuple=False).flatten()
         self.commands.resample(ids)
 
-    def reset_idx(self, ids: torch.Tensor):
+    def reset_idx(self, ids: torch.Tensor, judged: bool = True):
+        """New episodes for robots `ids`. judged: their episodes ended in the env, so the curriculum
+        moves their levels and the episode logs take them in (off for `respawn`)."""
         if ids.numel() == 0:
             return
         n = ids.numel()
         dev = self.device
-        self.curriculum_manager.on_reset(self, ids)
-        # episode logs (legged_gym: sums divided by the episode's max length in seconds)
-        ep = self.extras.setdefault("episode", {}) if isinstance(self.extras, dict) else {}
-        for k, v in self.episode_sums.items():
-            ep[f"rew_{k}"] = torch.mean(v[ids]) / (self.max_episode_length * self.dt)
-            v[ids] = 0.0
-        if self.terrain.levels > 1:
-            ep["terrain_level"] = torch.mean(self.levels.float())
-        ep["energy_J"] = torch.mean(self.energy[ids])
-        if "log" in self.extras:
-            self.extras["log"].update({f"/{k}" if not k.startswith("/") else k: v for k, v in ep.items()})
-            self.extras.pop("episode", None)
+        if judged:
+            self.curriculum_manager.on_reset(self, ids)
+            self._log_episodes(ids)
+        else:
+            for v in self.episode_sums.values():
+                v[ids] = 0.0
         state = ResetState(qpos=self.home.unsqueeze(0).repeat(n, 1),
                            qvel=torch.zeros(n, self.mj_model.nv, dtype=torch.float64, device=dev),
                            yaw=torch.zeros(n, device=dev))
@@ -417,6 +413,19 @@ class LinkforgeEnv(_VecEnvBase):
         self.commands.resample(ids)
         self.commands.update_yaw_rate(state.yaw, ids)
 
+    def _log_episodes(self, ids: torch.Tensor):
+        """Episode logs of the robots being reset (legged_gym: sums divided by the episode's max length in s)."""
+        ep = self.extras.setdefault("episode", {}) if isinstance(self.extras, dict) else {}
+        for k, v in self.episode_sums.items():
+            ep[f"rew_{k}"] = torch.mean(v[ids]) / (self.max_episode_length * self.dt)
+            v[ids] = 0.0
+        if self.terrain.levels > 1:
+            ep["terrain_level"] = torch.mean(self.levels.float())
+        ep["energy_J"] = torch.mean(self.energy[ids])
+        if "log" in self.extras:
+            self.extras["log"].update({f"/{k}" if not k.startswith("/") else k: v for k, v in ep.items()})
+            self.extras.pop("episode", None)
+
     def _compute_observations(self):
         noisy, clean = self.observation_manager.compute(self)
         self._obs = TensorDict({"policy": noisy, "critic": clean}, batch_size=[self.num_envs], device=self.device)
@@ -424,6 +433,14 @@ class LinkforgeEnv(_VecEnvBase):
     # ------------------------------------------------------------------ helpers
     def reset(self):
         self.reset_idx(torch.arange(self.num_envs, device=self.device))
+        self._refresh()
+        self._compute_observations()
+        return self._obs
+
+    def respawn(self):
+        """Every robot starts a new episode on a tile of its current level, and the curriculum does not
+        judge the episodes this cuts short (a resumed run's robots, after their levels were restored)."""
+        self.reset_idx(torch.arange(self.num_envs, device=self.device), judged=False)
         self._refresh()
         self._compute_observations()
         return self._obs

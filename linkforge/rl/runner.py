@@ -52,6 +52,7 @@ class Trainer:
         self.total_steps = 0
         self.wall = 0.0
         self.writer = None
+        self.fresh_episodes = True  # every robot's episode starts now (a new run, or just resumed)
         self.rewbuffer: deque = deque(maxlen=100)
         self.lenbuffer: deque = deque(maxlen=100)
         n = env.num_envs
@@ -89,6 +90,10 @@ class Trainer:
             torch.set_rng_state(d["torch_rng"])
         if "levels" in d and d["levels"].shape == self.env.levels.shape:
             self.env.levels[:] = d["levels"].to(self.env.levels.device)
+        # The env was built with every robot on a tile of its starting level: respawn each on a tile of
+        # its restored level, so the curriculum judges its next episode on the ground its level names.
+        self.env.respawn()
+        self.fresh_episodes = True
 
     # ---------------------------------------------------------------- training
     def _writer(self):
@@ -102,10 +107,11 @@ class Trainer:
         env, alg = self.env, self.alg
         steps = int(self.cfg["train"]["num_steps_per_env"])
         save_every = int(save_interval or self.cfg["train"]["save_interval"])
-        if self.iteration == 0 and self.cfg["train"].get("init_at_random_ep_len", True):
-            # legged_gym: spread the first episodes' ends so resets are not synchronized
+        if self.fresh_episodes and self.cfg["train"].get("init_at_random_ep_len", True):
+            # legged_gym: spread the first episodes' ends so resets are not synchronized (a resumed run's too)
             env.episode_length_buf = torch.randint(0, int(env.max_episode_length), env.episode_length_buf.shape,
                                                    generator=env.gen, device=env.episode_length_buf.device)
+        self.fresh_episodes = False
         obs = env.get_observations().to(self.device)
         alg.train_mode()
         if getattr(self.rl, "is_distributed", False):

@@ -50,3 +50,38 @@ def test_a_policy_plays_on_another_training_terrain():
     assert t.name == "course-types" and set(t.tile_types) == {"flat", "smooth_slope", "rough_slope"}
     same = eval_config(rough, terrain="rough")["terrain"]
     assert same["proportions"] == [0.1, 0.1, 0.35, 0.25, 0.2]  # the run's own terrain keeps its mix
+
+
+def test_a_resumed_run_respawns_its_robots_at_their_restored_levels(tmp_path, robot_cache):
+    """A checkpoint holds the curriculum levels; loading it puts every robot on a tile of its level
+    (the env was built with all of them at level 0), and the first iteration after it spreads the
+    episodes' ends again, as a new run's first iteration does."""
+    from linkforge.rl.runner import Trainer
+
+    cfg = load_config("bennett", {"env": {"num_envs": 4, "nthread": 1},
+                                  "terrain": {"kind": "course-types", "levels": 3, "columns": 3,
+                                              "measure_heights": True},
+                                  "train": {"num_steps_per_env": 2,
+                                            "algorithm": {"num_mini_batches": 1, "num_learning_epochs": 1}}})
+    env = LinkforgeEnv(cfg, cache_dir=robot_cache)
+    try:
+        trainer = Trainer(env, cfg, tmp_path / "run")
+        env.levels[:] = torch.tensor([2, 1, 2, 1])
+        path = trainer.save()
+    finally:
+        env.close()
+    env = LinkforgeEnv(cfg, cache_dir=robot_cache)
+    try:
+        assert env.levels.tolist() == [0] * 4 and torch.all(torch.floor(env.base_pos[:, 0] / 8.0) == 0)
+        trainer = Trainer(env, cfg, tmp_path / "run")
+        trainer.load(path)
+        # level = the tile's row along x, column = its row along y, near the tile's centre
+        assert env.levels.tolist() == [2, 1, 2, 1]
+        xy = env.base_pos[:, :2]
+        assert torch.equal(torch.floor(xy[:, 0] / 8.0).long(), env.levels)
+        assert torch.equal(torch.floor(xy[:, 1] / 8.0).long(), env.types)
+        assert torch.all((xy - env.env_origins[:, :2]).abs() <= cfg["terrain"]["spawn_radius"] + 1e-6)
+        trainer.learn(1)
+        assert len(set(env.episode_length_buf.tolist())) > 1  # not all four episodes end together
+    finally:
+        env.close()
