@@ -8,6 +8,7 @@ step (legged_gym's way) so that the motor's torque-speed envelope can be applied
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
@@ -51,27 +52,53 @@ def _builder_digest() -> str:
     return h.hexdigest()[:12]
 
 
+def cached_build_dir(design, model: str = "closed", cache_dir: Path | None = None) -> Path:
+    """The cache folder of a RobotDesign's build: named by the design, the model and the code that builds it."""
+    from linkforge import __version__
+
+    key = hashlib.sha1(json.dumps([design.to_dict(), model, __version__, _builder_digest()], sort_keys=True,
+                                  default=str).encode()).hexdigest()[:10]
+    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    return root / f"{_safe_name(design.name)}-{model}-{key}"
+
+
 def robot_xml_path(robot, model: str = "closed", cache_dir: Path | None = None) -> Path:
     """Build (once, cached by the design) the MJCF of a robot and return its robot.xml.
 
-    robot: a RobotDesign, or a preset's limb name (bennett, planar, spherical, bennett-wheel)."""
-    from linkforge import __version__
+    robot: a RobotDesign, or a preset's limb name (bennett, planar, spherical, bennett-wheel).
+    Processes sharing a cache build a robot once: the others wait for it."""
     from linkforge.build import build
     from linkforge.design.presets import for_limb
 
     design = for_limb(robot) if isinstance(robot, str) else robot
-    key = hashlib.sha1(json.dumps([design.to_dict(), model, __version__, _builder_digest()], sort_keys=True,
-                                  default=str).encode()).hexdigest()[:10]
-    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
-    out = root / f"{_safe_name(design.name)}-{model}-{key}"
+    out = cached_build_dir(design, model, cache_dir)
     rel = Path("mjcf/robot.xml") if model == "closed" else Path("open_chain/mjcf/robot.xml")
     if not (out / rel).exists():
-        log.info("building %s (%s) into %s", design.name, model, out)
         out.parent.mkdir(parents=True, exist_ok=True)
-        build(design, out, formats="mjcf" if model == "closed" else "open-chain", force=True)
+        with cache_lock(out):
+            if not (out / rel).exists():  # another process (a study's other training) may have built it meanwhile
+                log.info("building %s (%s) into %s", design.name, model, out)
+                build(design, out, formats="mjcf" if model == "closed" else "open-chain", force=True)
     if not (out / rel).exists():
         raise SceneError(f"model = {model!r}: the build wrote no {rel} under {out}")
     return out / rel
+
+
+@contextlib.contextmanager
+def cache_lock(out: Path):
+    """One process at a time inside, for the cache folder `out` (an advisory lock on the file
+    .<out's name>.lock beside it; where the platform has no fcntl, no lock)."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield
+        return
+    with open(out.with_name(f".{out.name}.lock"), "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
 
 
 def _safe_name(name: str) -> str:
