@@ -59,7 +59,7 @@ PRESETS: dict = {
             "terrain": "course-types",  # held out from the course: linkforge.terrain.grid
             "model": "closed",
             "envs": 512,  # the rl package's per-limb configs (sized for 2 cores)
-            "iterations": 400,  # ~23 min per run on one of 2 cores: 2 runs x 3 limbs, selection, benchmark < 2 h
+            "iterations": 400,  # 36-43 min a run, two at a time on 2 cores: the whole study 2 h 14 min (docs/study.md)
             "backend": "mujoco",
             "device": "cpu",
             # warm start: "shipped" fine-tunes examples/policies/<limb> (the flat-terrain policies), a
