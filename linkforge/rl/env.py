@@ -395,9 +395,8 @@ class LinkforgeEnv(_VecEnvBase):
         if judged:
             self.curriculum_manager.on_reset(self, ids)
             self._log_episodes(ids)
-        else:
-            for v in self.episode_sums.values():
-                v[ids] = 0.0
+        for v in self.episode_sums.values():
+            v[ids] = 0.0
         state = ResetState(qpos=self.home.unsqueeze(0).repeat(n, 1),
                            qvel=torch.zeros(n, self.mj_model.nv, dtype=torch.float64, device=dev),
                            yaw=torch.zeros(n, device=dev))
@@ -418,7 +417,6 @@ class LinkforgeEnv(_VecEnvBase):
         ep = self.extras.setdefault("episode", {}) if isinstance(self.extras, dict) else {}
         for k, v in self.episode_sums.items():
             ep[f"rew_{k}"] = torch.mean(v[ids]) / (self.max_episode_length * self.dt)
-            v[ids] = 0.0
         if self.terrain.levels > 1:
             ep["terrain_level"] = torch.mean(self.levels.float())
         ep["energy_J"] = torch.mean(self.energy[ids])
