@@ -173,7 +173,7 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
 
 @click.command()
 @click.option("--preset", type=click.Choice(["cpu", "gpu"]), default="cpu", show_default=True,
-              help="cpu: small budget on the course-types curriculum, two training runs per limb (the one completing "
+              help="cpu: small budget on the rough curriculum, two training runs per limb (the one completing "
                    "more on validation courses is benchmarked); gpu: the paper's rough curriculum, 2048 robots.")
 @click.option("--config", "config_path", type=click.Path(path_type=Path, dir_okay=False), default=None,
               help="A study TOML merged over the preset.")

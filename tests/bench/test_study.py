@@ -104,7 +104,7 @@ def test_config_refusals(tmp_path):
     assert g["train"]["envs"] == 2048 and g["train"]["terrain"] == "rough"
     assert g["train"]["overrides"]["terrain"]["proportions"] == [0.1, 0.1, 0.35, 0.25, 0.2]
     c = load_study_config()
-    assert c["train"]["terrain"] == "course-types" and c["train"]["device"] == "cpu"
+    assert c["train"]["terrain"] == "rough" and c["train"]["device"] == "cpu"
     assert c["traverse"]["course_seed"] == g["traverse"]["course_seed"] == COURSE_SEED
     assert load_study_config(preset="gpu", device="cpu")["train"]["backend"] == "mujoco"
     assert load_study_config(device="cuda")["train"]["backend"] == "warp"
