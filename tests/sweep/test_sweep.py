@@ -143,7 +143,8 @@ def test_a_trial_killed_mid_run_is_retried_and_resumes(tmp_path):
 
     th = threading.Thread(target=run)
     th.start()
-    deadline = time.time() + 240
+    # hang guards, not timings: a loaded 2-core machine (two trainings beside) took 223 s to the first check
+    deadline = time.time() + 900
     killed = None
     while time.time() < deadline and killed is None and th.is_alive():
         for d in out.glob("trials/*"):
@@ -154,7 +155,8 @@ def test_a_trial_killed_mid_run_is_retried_and_resumes(tmp_path):
                     os.kill(info["pid"], signal.SIGKILL)
                     killed = info
         time.sleep(0.2)
-    th.join(timeout=300)
+    th.join(timeout=900)
+    assert not th.is_alive(), "the sweep did not finish within 900 s of the kill"
     assert not errors, errors
     assert killed is not None, "the trial never reached its first checkpoint"
     (r,) = result["rows"]
