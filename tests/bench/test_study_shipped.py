@@ -20,7 +20,7 @@ def test_the_committed_report_is_rendered_from_the_committed_results():
     assert results["meta"]["robots"] == 30 and set(results["runs"]) == {f"{lb}/{d}" for lb in LIMBS
                                                                         for d in ("forward", "sideways")}
     study = json.loads((STUDY / "study.json").read_text())
-    assert study["preset"] == "cpu" and study["train"]["terrain"] == "course-types"
+    assert study["preset"] == "cpu" and study["train"]["terrain"] == "rough"
 
 
 @pytest.mark.slow
