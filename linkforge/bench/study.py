@@ -12,9 +12,9 @@ Stages, each skipped when up to date (linkforge.bench.stages):
   report          report.md: the traverse report, the wheel table, and how the study was run
 
 Presets: both train on legged_gym's `rough` curriculum, the paper's training terrain (smooth slope,
-rough slope, stairs up, stairs down, discrete; 0.1/0.1/0.35/0.25/0.2, 10 levels x 20 columns). `cpu`
+rough slope, stairs up, stairs down, discrete; 0.1/0.1/0.35/0.25/0.2). `cpu` (the rl config's 5 levels x 20 columns)
 fine-tunes the shipped flat policies with a budget that fits a 2-core machine (two seeds per limb);
-`gpu` is the paper's scale, 2048 robots on MuJoCo Warp. Both are training
+`gpu` is the paper's scale, 10 levels, 2048 robots on MuJoCo Warp. Both are training
 terrains of linkforge.terrain's registry, held out from the benchmark course, whose rough surface
 has its own seed (`traverse.course_seed`, default the committed COURSE_SEED). A TOML file (same keys
 as PRESETS) is merged over the preset.
@@ -59,7 +59,7 @@ PRESETS: dict = {
             "terrain": "rough",  # legged_gym's mixture, the paper's training terrain; held out from the course (docs/study.md)
             "model": "closed",
             "envs": 512,  # the rl package's per-limb configs (sized for 2 cores)
-            "iterations": 400,  # 36-43 min a run, two at a time on 2 cores: the whole study 2 h 14 min (docs/study.md)
+            "iterations": 400,  # 30-34 min a run, two at a time on 2 cores: the whole study 1 h 47 min (examples/study)
             "backend": "mujoco",
             "device": "cpu",
             # warm start: "shipped" fine-tunes examples/policies/<limb> (the flat-terrain policies), a
