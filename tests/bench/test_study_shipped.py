@@ -23,6 +23,14 @@ def test_the_committed_report_is_rendered_from_the_committed_results():
     assert study["preset"] == "cpu" and study["train"]["terrain"] == "rough"
 
 
+def test_the_committed_study_ran_todays_cpu_preset_with_nothing_overridden():
+    """A change to the preset (its recipe, budget or selection) leaves examples/study a run of
+    another recipe: rerun the study and commit it with the change."""
+    from linkforge.bench.study import load_study_config
+
+    assert json.loads((STUDY / "study.json").read_text()) == load_study_config("cpu")
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("limb", LIMBS)
 def test_the_study_policies_are_todays_robot_and_walk_the_course(limb, bench_cache):
