@@ -12,6 +12,7 @@ import math
 import os
 import signal
 import sys
+import threading
 from pathlib import Path
 
 import click
@@ -77,6 +78,8 @@ class LinkforgeGroup(click.Group):
                 rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
             except Exception as exc:  # an interruption that extension code reported as its own error
                 reraise_interruption(exc)
+                if _SIGTERM_SEEN.is_set():  # ... or replaced with its own, chain and all (numpy's comparisons)
+                    raise Terminated() from exc
                 raise
         except click.exceptions.Exit as exc:
             sys.exit(exc.exit_code)
@@ -113,10 +116,16 @@ class Terminated(BaseException):
     """SIGTERM, raised in the main thread so that staging folders are cleaned up on the way out."""
 
 
+# Set by the handler: a SIGTERM whose exception extension code swallowed still ends the run as one.
+_SIGTERM_SEEN = threading.Event()
+
+
 def _install_sigterm():
     def handler(signum, frame):
+        _SIGTERM_SEEN.set()
         raise Terminated()
 
+    _SIGTERM_SEEN.clear()
     try:
         return signal.signal(signal.SIGTERM, handler)
     except ValueError:  # not the main thread (e.g. a test runner's worker)

@@ -284,6 +284,34 @@ def test_an_interruption_hidden_in_another_error_ends_as_itself(monkeypatch, mak
     assert (res.exit_code, res.stderr.splitlines()) == (code, [line])
 
 
+def test_a_sigterm_that_extension_code_swallowed_still_ends_as_one(monkeypatch):
+    """SIGTERM during numpy's structured-array comparison (seen in a fresh clone's kill test: 'internal
+    error: TypeError: Cannot compare structured arrays ...', exit 1): numpy raised its own TypeError
+    with nothing of the handler's exception in its chain. The run still ends as terminated (143)."""
+    import signal
+
+    import linkforge.kinematics.loop as loop
+
+    def boom(*a, **k):
+        handler = signal.getsignal(signal.SIGTERM)
+        assert callable(handler), "the CLI's SIGTERM handler is not installed"
+        try:
+            handler(signal.SIGTERM, None)  # what the interpreter runs when the signal arrives
+        except BaseException:
+            raise TypeError("Cannot compare structured arrays") from None
+
+    monkeypatch.setattr(loop, "solve_loop", boom)
+    res = run("solve", "--input-angle", "60")
+    assert (res.exit_code, res.stderr.splitlines()) == (143, ["linkforge: terminated"])
+
+    def bug(*a, **k):
+        raise TypeError("Cannot compare structured arrays")
+
+    monkeypatch.setattr(loop, "solve_loop", bug)  # the next run starts without the flag: a bug again
+    res = run("solve", "--input-angle", "60")
+    assert res.exit_code == 1 and "internal error: TypeError" in res.stderr
+
+
 @pytest.mark.parametrize("args,needles", [
     (("--foot", "0", "x", "0"), ("foot = 'x' is not a number", "metres")),
     (("--foot", "0", "nan", "-0.2"), ("foot Y = nan m is invalid", "finite")),
