@@ -199,7 +199,12 @@ DEFAULTS: dict = {
         "algorithm": {"class_name": "PPO", "num_learning_epochs": 5, "num_mini_batches": 4,
                       "clip_param": 0.2, "gamma": 0.99, "lam": 0.95, "value_loss_coef": 1.0,
                       "entropy_coef": 0.01, "learning_rate": 1.0e-3, "max_grad_norm": 1.0,
-                      "schedule": "adaptive", "desired_kl": 0.01, "use_clipped_value_loss": True},
+                      "schedule": "adaptive", "desired_kl": 0.01, "use_clipped_value_loss": True,
+                      # rsl_rl's symmetry augmentation with the robot's left-right mirror (linkforge.rl.symmetry);
+                      # off unless one of the two switches is on
+                      "symmetry_cfg": {"use_data_augmentation": False, "use_mirror_loss": False,
+                                       "mirror_loss_coeff": 0.0,
+                                       "data_augmentation_func": "linkforge.rl.symmetry:augment"}},
     },
 }
 

@@ -31,6 +31,9 @@ def rsl_train_cfg(cfg: dict) -> dict:
     t = copy.deepcopy(cfg["train"])
     t.setdefault("logger", "tensorboard")
     t["check_for_nan"] = True
+    sym = t.get("algorithm", {}).get("symmetry_cfg")
+    if sym is not None and not (sym.get("use_data_augmentation") or sym.get("use_mirror_loss")):
+        t["algorithm"]["symmetry_cfg"] = None  # off: rsl_rl would still mirror every batch to log the loss
     return t
 
 
