@@ -25,7 +25,8 @@ def _verdicts(results):
 def test_paper_like_run_reproduces_what_it_should():
     v = list(_verdicts(synthetic_results(PAPER_LIKE)).values())
     # speed, time, forward saving, sideways saving, COT, completion, spherical fails the slope
-    assert v[:5] == [REPRODUCED] * 5
+    assert v[0] == UNMEASURED  # the speed claim is judged on top speed, a test the traverse benchmark does not run
+    assert v[1:5] == [REPRODUCED] * 4
     assert v[5] == REPRODUCED  # all bennett / planar / forward spherical complete
     assert v[6] == NOT  # only one of the four spherical robots failed the slope
 
@@ -34,7 +35,7 @@ def test_reversed_and_small_effects_are_not_reproduced():
     runs = dict(PAPER_LIKE)
     runs[("bennett", "forward")] = (0.60, 37.0, None)  # slower than planar, 9% less energy per second
     v = list(_verdicts(synthetic_results(runs)).values())
-    assert v[0] == NOT
+    assert v[1] == NOT  # Bennett now takes longer than planar
     assert v[2] in (DIRECTION, NOT)
 
 
@@ -73,6 +74,8 @@ def test_spherical_slope_failure_needs_a_contrast():
     sph["summary"]["blocks"]["slope"]["crossed"] = 0
     assert _verdicts(res)["spherical fails the slope sideways"] == REPRODUCED
     for lb in ("bennett", "planar"):  # nobody climbs: the failure is no contrast
+        for r in res["runs"][f"{lb}/sideways"]["robots"]:
+            r["blocks"]["slope"]["crossed"] = False
         res["runs"][f"{lb}/sideways"]["summary"]["blocks"]["slope"]["crossed"] = 0
     assert _verdicts(res)["spherical fails the slope sideways"] == NOT
 
