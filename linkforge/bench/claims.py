@@ -79,8 +79,9 @@ def fmt(iv: Interval, unit: str = "", digits: int = 2) -> str:
     if math.isfinite(iv.lo):
         s += f" [{iv.lo:.{digits}f}, {iv.hi:.{digits}f}]"
     lo, hi = iv.spread
-    k = len(iv.per_policy)
-    return s + (f" (policies {lo:.{digits}f}-{hi:.{digits}f}, K={k})" if k > 1 else "")
+    k, n = len(iv.per_policy), sum(1 for x in iv.per_policy if math.isfinite(x))
+    return s + (f" (policies {lo:.{digits}f}-{hi:.{digits}f}, K={k}" + (f", {n} with data" if n < k else "") + ")"
+                if k > 1 else "")
 
 
 def k_of(values, ok) -> str:

@@ -175,15 +175,17 @@ def wheel(policy, terrains, cmds, robots, command_speed, duration, difficulty, s
 
 @click.command()
 @click.option("--preset", type=click.Choice(["cpu", "gpu"]), default="cpu", show_default=True,
-              help="cpu: small budget on the rough curriculum, two training runs per limb (the one completing "
-                   "more on validation courses is benchmarked); gpu: the paper's rough curriculum, 2048 robots.")
+              help="cpu: 3 policies per limb, each pre-trained on flat ground and fine-tuned on the rough curriculum "
+                   "on its own seed, a budget for 2 cores; gpu: 5 policies per limb from scratch on the paper's rough "
+                   "curriculum, 2048 robots.")
 @click.option("--config", "config_path", type=click.Path(path_type=Path, dir_okay=False), default=None,
               help="A study TOML merged over the preset.")
 @click.option("--limbs", default=None, help="Comma-separated limbs (default: the config's).")
 @click.option("--iterations", type=Bounded("iterations", 1, 10**7, integer=True), default=None,
-              help="Training iterations per limb.")
+              help="Iterations of every training stage (a pre-training stage of 0 iterations stays off).")
 @click.option("--envs", type=Bounded("envs", 1, 65536, integer=True), default=None, help="Training robots per limb.")
-@click.option("--robots", type=ROBOTS, default=None, help="Benchmark robots per limb and direction.")
+@click.option("--robots", type=ROBOTS, default=None,
+              help="Robots per policy and direction of every test (course, capability speed, wheel cell).")
 @click.option("--seed", type=seed_type(), default=None)
 @click.option("--device", default=None, help="Torch device (cpu, cuda); cpu trains on native MuJoCo, cuda on MuJoCo Warp.")
 @click.option("--jobs", type=Bounded("jobs", 1, 64, integer=True), default=None,

@@ -1,15 +1,15 @@
-"""Picking one of several training runs per limb on validation courses, held out from the benchmark.
+"""A best-of-K deployable policy per limb, chosen on validation courses held out from the benchmark.
 
-One PPO run per limb is one draw: on the course-types curriculum, four training seeds of the same
-recipe completed 3 to 43 of 60 forward on one validation course, while each policy scored much the
-same on two validation surfaces (docs/experiments.md, "The spread of training runs"). So `select.candidates = K` trains each limb on K seeds (study seed, seed + 1, ...) and
-keeps the run that completes the most robots on the validation courses: the traverse course's layout
-with rough surfaces (`select.course_seeds`) that the benchmark never reports, so the benchmark's
-course and its held-out seeds stay unseen by every choice the study makes. A tie goes to the lower
-seed.
+The study's verdicts use all K policies of a limb (linkforge.bench.claims) and none is chosen for
+them. For deployment one policy is still wanted: with `select.enabled`, stage `select/<limb>` runs every
+policy of the limb on the validation courses (the traverse course's layout with rough surfaces,
+`select.course_seeds`, that the benchmark never reports, so the course and its held-out seeds stay
+unseen by the choice), keeps the one completing the most robots (a tie goes to the lower seed) and
+exports it to `select/<limb>/policy/` (`linkforge export-policy`). The report lists it apart from the
+verdicts. One PPO run is one draw: the choice is a best-of-K, not the limb's typical policy.
 
-Stage `select/<limb>` writes `select/<limb>/selection.json` and one traverse benchmark per candidate
-and validation course (`select/<limb>/<run>_course<N>/`); the traverse stages read the choice from it.
+Stage `select/<limb>` writes `select/<limb>/selection.json`, one traverse benchmark per policy and
+validation course (`select/<limb>/<policy>_course<N>/`) and the exported policy.
 """
 
 from __future__ import annotations
@@ -21,38 +21,17 @@ from linkforge.bench.errors import BenchError
 from linkforge.bench.stages import Stage, hash_outputs
 from linkforge.export.writer import write_atomic
 
-# the validation surfaces: the course's layout with rough surfaces neither the study's course (0) nor
-# its held-out seeds (1, 2) use
-DEFAULT_SELECT = {"candidates": 1, "course_seeds": [7, 8]}
-
-
-def run_name(limb: str, k: int, seed: int) -> str:
-    """Candidate k's run folder under train/: the limb's name for the first, `<limb>_seed<S>` after."""
-    return limb if k == 0 else f"{limb}_seed{seed + k}"
-
-
-def candidate_runs(cfg: dict, limb: str) -> list[tuple[str, int]]:
-    """(run folder name under train/, training seed) of each of the limb's candidates."""
-    s = int(cfg["seed"])
-    return [(run_name(limb, k, s), s + k) for k in range(int(cfg["select"]["candidates"]))]
-
-
-def checkpoint_of(cfg: dict, run: str) -> str:
-    return f"train/{run}/checkpoints/model_{int(cfg['train']['iterations'])}.pt"
-
-
 def validate_select(cfg: dict) -> None:
     sel = cfg["select"]
-    k = sel.get("candidates")
-    if not (isinstance(k, int) and not isinstance(k, bool) and 1 <= k <= 16):
-        raise BenchError(f"select candidates = {k!r} is invalid: it must be an integer in [1, 16] (training runs per limb)")
+    if not isinstance(sel.get("enabled"), bool):
+        raise BenchError(f"select enabled = {sel.get('enabled')!r} is invalid: it must be true or false")
     vs = sel.get("course_seeds")
     tv = cfg["traverse"]
     scored = [tv.get("course_seed")] + list(tv.get("heldout_seeds", []))
     if not (isinstance(vs, list) and all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in vs)
-            and len(set(vs)) == len(vs) and (vs or k == 1)):
+            and len(set(vs)) == len(vs) and (vs or not sel["enabled"])):
         raise BenchError(f"select course_seeds = {vs!r} is invalid: it must list distinct integers >= 0 "
-                         "(at least one when candidates > 1)")
+                         "(at least one when select is enabled)")
     seen = sorted(set(vs) & set(scored))
     if seen:
         raise BenchError(f"select course_seeds = {vs!r} is invalid: course seed {seen[0]} is one the benchmark "
@@ -64,11 +43,35 @@ def choose(scores: list[int]) -> int:
     return max(range(len(scores)), key=lambda i: (scores[i], -i))
 
 
-def selection_stage(root: Path, cfg: dict, limb: str) -> Stage:
-    """select/<limb>: every candidate on every validation course, both of the study's directions."""
+def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict]:
+    """Every policy of the limb on every validation course: its completions per course and direction."""
+    from linkforge.bench.steering import HEADING_GAIN
+    from linkforge.bench.traverse import run_traverse
+    from linkforge.bench.training_stages import policies_of, policy_checkpoint
+
     tv = cfg["traverse"]
-    seeds = [int(x) for x in cfg["select"]["course_seeds"]]
-    runs = candidate_runs(cfg, limb)
+    cands = []
+    for p in policies_of(cfg, limb):
+        done = {}
+        for v in cfg["select"]["course_seeds"]:
+            res = run_traverse(limbs=[limb], policies={limb: root / policy_checkpoint(cfg, p)},
+                               robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
+                               out=root / folder / f"{p.name}_course{v}", time_limit=float(tv["time_limit"]),
+                               command_speed=float(tv["speed"]), stall_time=float(tv.get("stall_time", 20.0)),
+                               course_seed=int(v), heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
+                               force=True, command_line="linkforge study (select)", cache_dir=root / "cache")
+            done[str(v)] = {d: res["runs"][f"{limb}/{d}"]["summary"]["completed"] for d in tv["directions"]}
+        cands.append({"policy": p.name, "training_seed": p.seed, "checkpoint": policy_checkpoint(cfg, p),
+                      "completed": done, "total": sum(n for per in done.values() for n in per.values())})
+    return cands
+
+
+def selection_stage(root: Path, cfg: dict, limb: str) -> Stage:
+    """select/<limb>: every policy on every validation course, both of the study's directions; the best
+    exported to select/<limb>/policy/."""
+    from linkforge.bench.training_stages import policies_of, policy_checkpoint
+
+    tv = cfg["traverse"]
     folder = f"select/{limb}"
 
     def inputs():
@@ -76,69 +79,48 @@ def selection_stage(root: Path, cfg: dict, limb: str) -> Stage:
 
         bench = {k: tv[k] for k in ("robots", "directions", "time_limit", "speed", "stall_time", "heading_gain")
                  if k in tv}
-        return {"bench": bench, "course_seeds": seeds, "seed": cfg["seed"], "version": __version__,
-                "policies": {r: hash_outputs(root, [checkpoint_of(cfg, r)]) for r, _ in runs}}
+        return {"bench": bench, "course_seeds": cfg["select"]["course_seeds"], "seed": cfg["seed"],
+                "version": __version__, "policies": {p.name: hash_outputs(root, [policy_checkpoint(cfg, p)])
+                                                     for p in policies_of(cfg, limb)}}
 
     def run():
-        from linkforge.bench.steering import HEADING_GAIN
-        from linkforge.bench.traverse import run_traverse
+        from linkforge.export.writer import atomic_output_dir
+        from linkforge.rl.export import export_policy
         from linkforge.terrain.course import COURSE_SEED
 
-        cands = []
-        for r, train_seed in runs:
-            done = {}
-            for v in seeds:
-                res = run_traverse(limbs=[limb], policies={limb: root / checkpoint_of(cfg, r)},
-                                   robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
-                                   out=root / folder / f"{r}_course{v}", time_limit=float(tv["time_limit"]),
-                                   command_speed=float(tv["speed"]), stall_time=float(tv.get("stall_time", 20.0)),
-                                   course_seed=v, heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
-                                   force=True, command_line="linkforge study (select)", cache_dir=root / "cache")
-                done[str(v)] = {d: res["runs"][f"{limb}/{d}"]["summary"]["completed"] for d in tv["directions"]}
-            cands.append({"run": f"train/{r}", "training_seed": train_seed, "checkpoint": checkpoint_of(cfg, r),
-                          "completed": done, "total": sum(n for per in done.values() for n in per.values())})
-        best = choose([c["total"] for c in cands])
-        doc = {"limb": limb, "course_seeds": seeds, "robots": int(tv["robots"]), "directions": list(tv["directions"]),
-               "benchmark_course_seed": int(tv.get("course_seed", COURSE_SEED)), "candidates": cands,
-               "chosen": cands[best]["checkpoint"], "rule": "most robots completed over the validation courses "
-               "and directions; a tie goes to the lower training seed"}
+        cands = _validation_runs(root, cfg, limb, folder)
+        best = cands[choose([c["total"] for c in cands])]
+        with atomic_output_dir(root / folder / "policy", force=True) as tmp:
+            export_policy(root / best["checkpoint"], tmp)
+        doc = {"limb": limb, "course_seeds": cfg["select"]["course_seeds"], "robots": int(tv["robots"]),
+               "directions": list(tv["directions"]), "benchmark_course_seed": int(tv.get("course_seed", COURSE_SEED)),
+               "candidates": cands, "chosen": best["checkpoint"], "exported": f"{folder}/policy",
+               "rule": "most robots completed over the validation courses and directions; a tie goes to the lower "
+                       "training seed"}
         write_atomic(root / folder / "selection.json", json.dumps(doc, indent=1) + "\n")
 
-    return Stage(folder, inputs, [f"{folder}/selection.json"], run)
-
-
-def chosen_policy(root: Path, cfg: dict, limb: str) -> str:
-    """The checkpoint the benchmark scores for a limb: the only run's, or the selection's choice."""
-    if int(cfg["select"]["candidates"]) == 1:
-        return checkpoint_of(cfg, limb)
-    f = Path(root) / "select" / limb / "selection.json"
-    if not f.is_file():
-        return checkpoint_of(cfg, limb)  # before select/<limb> ran (its stage comes first and then writes it)
-    return json.loads(f.read_text())["chosen"]
+    return Stage(folder, inputs, [f"{folder}/selection.json", f"{folder}/policy"], run)
 
 
 def selection_table(root: Path, cfg: dict) -> list[str]:
-    """The report's account of each limb's choice: every candidate's validation completions."""
-    if int(cfg["select"]["candidates"]) == 1:
-        return []
+    """The report's account of each limb's best-of-K export: every policy's validation completions."""
     docs = [json.loads(f.read_text()) for limb in cfg["limbs"]
             if (f := Path(root) / "select" / limb / "selection.json").is_file()]
-    if not docs:
+    if not cfg["select"]["enabled"] or not docs:
         return []
     d0 = docs[0]
     cols = [f"course {v} {d}" for v in d0["course_seeds"] for d in d0["directions"]]
-    lines = ["## Training-run selection", "",
-             f"Each limb trained {cfg['select']['candidates']} times (training seeds {cfg['seed']}..."
-             f"{int(cfg['seed']) + int(cfg['select']['candidates']) - 1}); the benchmark scores the run that completed "
-             f"the most robots on validation courses {', '.join(str(v) for v in d0['course_seeds'])} (the course's "
-             f"layout with rough surfaces the benchmark never reports; {d0['robots']} robots per direction), a tie "
-             "going to the lower seed.", "",
-             "| limb | run | training seed | " + " | ".join(cols) + " | total | chosen |",
+    lines = ["## Best-of-K deployable policy (not used for any verdict)", "",
+             f"Every policy of a limb on validation courses {', '.join(str(v) for v in d0['course_seeds'])} (the "
+             f"course's layout with rough surfaces the benchmark never reports; {d0['robots']} robots per direction); "
+             "the one completing the most is exported to `select/<limb>/policy/` for deployment, a tie going to the "
+             "lower seed. A best-of-K is not the limb's typical policy: the verdicts use all K.", "",
+             "| limb | policy | training seed | " + " | ".join(cols) + " | total | exported |",
              "|---|---|---|" + "---|" * (len(cols) + 2)]
     for d in docs:
         n = d["robots"]
         for c in d["candidates"]:
             cells = [f"{c['completed'][str(v)][di]}/{n}" for v in d["course_seeds"] for di in d["directions"]]
-            lines.append(f"| {d['limb']} | `{c['run']}` | {c['training_seed']} | " + " | ".join(cells)
+            lines.append(f"| {d['limb']} | `{c['policy']}` | {c['training_seed']} | " + " | ".join(cells)
                          + f" | {c['total']} | {'yes' if c['checkpoint'] == d['chosen'] else ''} |")
     return lines + [""]

@@ -61,6 +61,9 @@ class Stage:
     # child = (function, args), both picklable, in its own process as function(*args, threads=T); it must
     # do what run() does, on T threads (1 while another such stage runs, 0 = all when it is alone).
     child: tuple | None = None
+    # only stages of one group run at once: a stage whose inputs are another's outputs (a fine-tune of a
+    # pre-trained policy) belongs to a later group
+    group: str = ""
 
 
 def stamp_path(root: Path, name: str) -> Path:
@@ -105,7 +108,7 @@ def run_stages(root: Path, stages: list[Stage], force: bool = False,
         st = stages[i]
         batch = [st]
         while jobs > 1 and st.child is not None and i + len(batch) < len(stages) \
-                and stages[i + len(batch)].child is not None:
+                and stages[i + len(batch)].child is not None and stages[i + len(batch)].group == st.group:
             batch.append(stages[i + len(batch)])
         i += len(batch)
         todo = []

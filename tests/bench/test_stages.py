@@ -133,3 +133,32 @@ def test_each_stamp_records_when_its_own_process_ran(tmp_path):
     ran = {n: json.loads(stamp_path(tmp_path, n).read_text())["ran_unix"] for n in "abc"}
     assert all(t0 < t1 for t0, t1 in ran.values())
     assert ran["c"][0] >= min(ran["a"][1], ran["b"][1])  # it waited for a free slot, and a, b ended before
+
+
+def _after(root: str, name: str, needs: str, threads: int) -> None:
+    """A child stage that needs another stage's output (a fine-tune needs its pre-training's checkpoint)."""
+    from pathlib import Path
+
+    if not (Path(root) / f"{needs}.txt").exists():
+        raise SystemExit(4)
+    (Path(root) / f"{name}.txt").write_text("done\n")
+
+
+def test_stages_of_a_later_group_start_only_when_the_earlier_group_ended(tmp_path):
+    """pre/a, pre/b then fine/a, fine/b, two at a time: every pre-training ends before a fine-tune starts
+    (and a fine-tune's inputs, read when its group starts, see its pre-training's outputs)."""
+    seen = {}
+
+    def stage(name, group, child):
+        def inputs(name=name):
+            seen[name] = sorted(p.name for p in tmp_path.glob("*.txt"))
+            return {"s": name}
+
+        return Stage(name, inputs, [f"{name.replace('/', '_')}.txt"], lambda: None, child=child, group=group)
+
+    st = [stage(f"pre/{n}", "pre", (_write, (str(tmp_path), f"pre_{n}"))) for n in "ab"]
+    st += [stage(f"fine/{n}", "fine", (_after, (str(tmp_path), f"fine_{n}", f"pre_{n}"))) for n in "ab"]
+    assert [d["status"] for d in run_stages(tmp_path, st, jobs=2)] == ["ran"] * 4
+    assert seen["fine/a"] == seen["fine/b"] == ["pre_a.txt", "pre_b.txt"]
+    ran = {s.name: json.loads(stamp_path(tmp_path, s.name).read_text())["ran_unix"] for s in st}
+    assert min(ran[f"fine/{n}"][0] for n in "ab") >= max(ran[f"pre/{n}"][1] for n in "ab")
