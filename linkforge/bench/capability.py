@@ -61,19 +61,22 @@ def commands(directions: list[str], speeds: list[float], robots: int) -> np.ndar
     return np.array([[v * a for a in DIRECTION_AXIS[d]] for d in directions for v in speeds for _ in range(robots)])
 
 
-def top_speed(velocity: np.ndarray, fell: np.ndarray, speeds, tolerance: float) -> np.ndarray:
-    """The top speed of (..., R, S) trials (module docstring): (...)."""
+def _tracked(velocity: np.ndarray, fell: np.ndarray, speeds, tolerance: float) -> np.ndarray:
+    """(..., R, S) trials -> (..., S): no robot fell and the robots' mean velocity is within tolerance."""
     sp = np.asarray(speeds, dtype=float)
     v = nanmean(np.asarray(velocity, dtype=float), axis=-2)
-    ok = ~np.asarray(fell, dtype=bool).any(axis=-2) & (np.abs(v - sp) <= tolerance * sp)
-    run = np.cumprod(ok, axis=-1).astype(bool)  # stepped up: stop at the first speed not tracked
-    return np.where(run, sp, 0.0).max(axis=-1)
+    # within the tolerance up to rounding (0.66 is within 10% of 0.6)
+    return ~np.asarray(fell, dtype=bool).any(axis=-2) & (np.abs(v - sp) <= tolerance * sp * (1 + 1e-9))
+
+
+def top_speed(velocity: np.ndarray, fell: np.ndarray, speeds, tolerance: float) -> np.ndarray:
+    """The top speed of (..., R, S) trials (module docstring): (...)."""
+    run = np.cumprod(_tracked(velocity, fell, speeds, tolerance), axis=-1).astype(bool)  # stop at the first miss
+    return np.where(run, np.asarray(speeds, dtype=float), 0.0).max(axis=-1)
 
 
 def tracked(velocity: np.ndarray, fell: np.ndarray, speeds, tolerance: float) -> list[bool]:
-    sp = np.asarray(speeds, dtype=float)
-    v = nanmean(np.asarray(velocity, dtype=float), axis=0)
-    return [bool(x) for x in ~np.asarray(fell).any(axis=0) & (np.abs(v - sp) <= tolerance * sp)]
+    return [bool(x) for x in _tracked(velocity, fell, speeds, tolerance)]
 
 
 def measure(pos: np.ndarray, energy_steps: np.ndarray, terminated: np.ndarray, dt: float, mass: float,
