@@ -198,9 +198,26 @@ def _validate_traverse(tv: dict) -> None:
         raise BenchError(f"traverse heading_gain = {hg!r} is invalid: it must lie in (0, 20] /s")
 
 
+def _validate_select(cfg: dict) -> None:
+    """The best-of-K export's validation courses: never a course seed the benchmark reports."""
+    sel = cfg["select"]
+    if not isinstance(sel.get("enabled"), bool):
+        raise BenchError(f"select enabled = {sel.get('enabled')!r} is invalid: it must be true or false")
+    vs = sel.get("course_seeds")
+    tv = cfg["traverse"]
+    scored = [tv.get("course_seed")] + list(tv.get("heldout_seeds", []))
+    if not (isinstance(vs, list) and all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in vs)
+            and len(set(vs)) == len(vs) and (vs or not sel["enabled"])):
+        raise BenchError(f"select course_seeds = {vs!r} is invalid: it must list distinct integers >= 0 "
+                         "(at least one when select is enabled)")
+    seen = sorted(set(vs) & set(scored))
+    if seen:
+        raise BenchError(f"select course_seeds = {vs!r} is invalid: course seed {seen[0]} is one the benchmark "
+                         "reports (traverse course_seed / heldout_seeds); choosing on it would train on the test")
+
+
 def validate(cfg: dict) -> None:
     """One `linkforge:` line naming the first invalid value of a study config."""
-    from linkforge.bench.selection import validate_select
     from linkforge.bench.traverse import parse_limbs
 
     parse_limbs(cfg["limbs"], allowed=tuple(LIMBS))
@@ -212,4 +229,4 @@ def validate(cfg: dict) -> None:
     b = cfg["bootstrap"]
     _int_in("bootstrap draws", b.get("draws"), 100, 100000)
     _int_in("bootstrap seed", b.get("seed"), 0, 2**32 - 1)
-    validate_select(cfg)
+    _validate_select(cfg)

@@ -17,25 +17,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from linkforge.bench.errors import BenchError
 from linkforge.bench.stages import Stage, hash_outputs
 from linkforge.export.writer import write_atomic
-
-def validate_select(cfg: dict) -> None:
-    sel = cfg["select"]
-    if not isinstance(sel.get("enabled"), bool):
-        raise BenchError(f"select enabled = {sel.get('enabled')!r} is invalid: it must be true or false")
-    vs = sel.get("course_seeds")
-    tv = cfg["traverse"]
-    scored = [tv.get("course_seed")] + list(tv.get("heldout_seeds", []))
-    if not (isinstance(vs, list) and all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in vs)
-            and len(set(vs)) == len(vs) and (vs or not sel["enabled"])):
-        raise BenchError(f"select course_seeds = {vs!r} is invalid: it must list distinct integers >= 0 "
-                         "(at least one when select is enabled)")
-    seen = sorted(set(vs) & set(scored))
-    if seen:
-        raise BenchError(f"select course_seeds = {vs!r} is invalid: course seed {seen[0]} is one the benchmark "
-                         "reports (traverse course_seed / heldout_seeds); choosing on it would train on the test")
 
 
 def choose(scores: list[int]) -> int:
@@ -46,8 +29,8 @@ def choose(scores: list[int]) -> int:
 def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict]:
     """Every policy of the limb on every validation course: its completions per course and direction."""
     from linkforge.bench.steering import HEADING_GAIN
-    from linkforge.bench.traverse import run_traverse
     from linkforge.bench.training_stages import policies_of, policy_checkpoint
+    from linkforge.bench.traverse import run_traverse
 
     tv = cfg["traverse"]
     cands = []
