@@ -126,7 +126,8 @@ def faster(r: StudyResults) -> Verdict:
     verdict = (REPRODUCED if d.lo > 0 and gain >= SPEED_GAIN_BOUND else DIRECTION if d.lo > 0 else NOT)
     return replace(v, measured=f"{fmt(ib, ' m/s', 1)} vs {fmt(ip, ' m/s', 1)} ({'+' if gain >= 0 else ''}{pct(gain)})",
                    verdict=verdict, detail=f"top speed difference {_ci(d, ' m/s')}",
-                   holds=(f"bennett {k_of(d.per_policy, lambda x: x > 0)}",))
+                   holds=(f"bennett {k_of(d.per_policy, lambda x: x > 0)}",
+                          f"planar {k_of(ip.per_policy, lambda x: x < ib.mean)}"))
 
 
 @register
@@ -148,15 +149,17 @@ def forward_time(r: StudyResults) -> Verdict:
                           f"planar {k_of(d2.per_policy, lambda x: x < 0)}"))
 
 
-def _saving(r: StudyResults, key: str, a, b, stat=robot_mean, digits: int = 0) -> tuple[str, str, Interval]:
-    """(verdict, text, difference) of Bennett's figure against planar's: less, and by at least 22%."""
+def _saving(r: StudyResults, key: str, a, b, stat=robot_mean, digits: int = 0) -> tuple[str, str, str]:
+    """(verdict, text, holds) of Bennett's figure against planar's: less, and by at least 22%; holds: for
+    how many policies of each limb the ordering holds against the other limb's mean."""
     ia, ib, d = _pair(r, key, a, b, stat)
     if not (ia.measured and ib.measured):
-        return UNMEASURED, "n/a", d
+        return UNMEASURED, "n/a", ""
     s = 1.0 - ia.mean / ib.mean
     verdict = (REPRODUCED if d.hi < 0 and s >= PAPER["headline_saving"] else DIRECTION if d.hi < 0 else NOT)
     more = f"{pct(s)} less" if s >= 0 else f"{pct(-s)} *more*"
-    return verdict, f"{more} (Bennett {fmt(ia, '', digits)}, planar {fmt(ib, '', digits)})", d
+    holds = f"bennett {k_of(d.per_policy, lambda x: x < 0)}, planar {k_of(ib.per_policy, lambda x: x > ia.mean)}"
+    return verdict, f"{more} (Bennett {fmt(ia, '', digits)}, planar {fmt(ib, '', digits)})", holds
 
 
 def _energy(direction: str) -> Callable[[StudyResults], Verdict]:
@@ -167,20 +170,20 @@ def _energy(direction: str) -> Callable[[StudyResults], Verdict]:
         parts, texts, holds = [], [], []
         b, p = r.course("bennett", direction), r.course("planar", direction)
         if b and p:
-            verdict, text, d = _saving(r, f"course energy {direction}", [x.energy for x in b], [x.energy for x in p])
+            verdict, text, held = _saving(r, f"course energy {direction}", [x.energy for x in b], [x.energy for x in p])
             if verdict != UNMEASURED:
                 parts.append(verdict)
                 texts.append(f"course energy: {text}")
-                holds.append(f"bennett {k_of(d.per_policy, lambda x: x < 0)} on the course")
+                holds.append(f"{held} on the course")
         b, p = r.speed("bennett", direction), r.speed("planar", direction)
         if b and p:
-            verdict, text, d = _saving(r, f"matched COT {direction}", [t.matched_cot() for t in b],
-                                       [t.matched_cot() for t in p], matched_cot_stat, 3)
+            verdict, text, held = _saving(r, f"matched COT {direction}", [t.matched_cot() for t in b],
+                                          [t.matched_cot() for t in p], matched_cot_stat, 3)
             if verdict != UNMEASURED:
                 parts.append(verdict)
                 speeds = "/".join(f"{x:g}" for x in b[0].matched)
                 texts.append(f"COT at {speeds} m/s: {text}")
-                holds.append(f"bennett {k_of(d.per_policy, lambda x: x < 0)} at matched speeds")
+                holds.append(f"{held} at matched speeds")
         if not parts:
             return replace(v, detail=f"needs completed {direction} course runs or {direction} capability tests "
                                      "of bennett and planar")

@@ -68,8 +68,9 @@ def test_the_registry_holds_the_papers_seven_claims_in_order():
 def test_a_paper_like_study_reproduces_every_claim_for_every_policy():
     v = _by_key(study(PAPER_LIKE))
     assert {k: x.verdict for k, x in v.items()} == dict.fromkeys(v, REPRODUCED)
-    assert v["top speed"].holds == ("bennett 3 of 3",) and "+33.3%" in v["top speed"].measured
-    assert v["energy saving forward"].holds == ("bennett 3 of 3 on the course", "bennett 3 of 3 at matched speeds")
+    assert v["top speed"].holds == ("bennett 3 of 3", "planar 3 of 3") and "+33.3%" in v["top speed"].measured
+    assert v["energy saving forward"].holds == ("bennett 3 of 3, planar 3 of 3 on the course",
+                                                "bennett 3 of 3, planar 3 of 3 at matched speeds")
     assert v["completion"].holds == ("bennett 3 of 3", "planar 3 of 3", "spherical 3 of 3")
     assert v["spherical fails the slope sideways"].holds == ("spherical 3 of 3",)
     assert "K=3" in v["forward completion time"].measured  # the spread over policies is shown
@@ -88,10 +89,11 @@ def test_sizes_and_orderings():
     assert v["top speed"].verdict == DIRECTION  # faster for every draw, by 14% (< the 15% of "20% faster")
     spec["bennett"]["speed"] = {d: {"top": 1.4, "cot": 1.6} for d in BOTH}
     v = _by_key(study(spec))
-    assert v["top speed"].verdict == NOT and v["top speed"].holds == ("bennett 0 of 3",)
+    assert v["top speed"].verdict == NOT and v["top speed"].holds == ("bennett 0 of 3", "planar 0 of 3")
     # the course saves 30% but at matched speeds Bennett costs more: the energy verdict is the weaker one
     assert v["energy saving forward"].verdict == NOT
-    assert v["energy saving forward"].holds == ("bennett 3 of 3 on the course", "bennett 0 of 3 at matched speeds")
+    assert v["energy saving forward"].holds == ("bennett 3 of 3, planar 3 of 3 on the course",
+                                                "bennett 0 of 3, planar 0 of 3 at matched speeds")
     m = v["energy saving forward"].measured
     assert m.startswith("course energy: 30.") and "COT at 0.4/0.6/0.8/1 m/s: 6.7% *more*" in m
 
@@ -100,7 +102,7 @@ def test_one_slow_policy_breaks_the_top_speed_ordering_across_policies():
     """Two Bennett policies far faster, one slower than planar: the interval over policies spans 0."""
     spec = {**PAPER_LIKE, "bennett": {"speed": {"forward": [{"top": 2.0}, {"top": 2.0}, {"top": 0.8}]}}}
     v = _by_key(study(spec))
-    assert v["top speed"].verdict == NOT and v["top speed"].holds == ("bennett 2 of 3",)
+    assert v["top speed"].verdict == NOT and v["top speed"].holds == ("bennett 2 of 3", "planar 3 of 3")
 
 
 def test_completion_names_the_policies_that_miss_and_by_how_much():
