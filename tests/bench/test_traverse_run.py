@@ -39,7 +39,7 @@ def test_two_robot_run_writes_all_outputs(tmp_path, tiny_policy, bench_cache):
             assert sum(b["energy"] for b in r["blocks"].values()) == pytest.approx(r["energy"], rel=1e-9)
     rows = list(csv.DictReader(open(out / "results.csv")))
     assert {r["direction"] for r in rows} == {"forward", "sideways"}
-    assert "| claim | paper | this run | verdict |" in (out / "report.md").read_text()
+    assert "| claim | paper | this run | holds for | verdict |" in (out / "report.md").read_text()
     # the course is the committed one, whatever the simulation seed (3 here)
     assert doc["meta"]["course_seed"] == doc["course"]["seed"] == COURSE_SEED
     assert doc["course"]["heights_sha256"] == heights_sha256(build_course())
