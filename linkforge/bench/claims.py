@@ -102,7 +102,8 @@ def _weakest(verdicts: list[str]) -> str:
     return min(verdicts, key=_STRENGTH.__getitem__) if verdicts else UNMEASURED
 
 
-def _top_speed_stat(speeds, tolerance):
+def top_speed_stat(speeds, tolerance):
+    """The bootstrap statistic of SpeedTest.packed() resamples: (B, R, S, 2) -> (B,) top speeds."""
     return lambda x: top_speed(x[..., 0], x[..., 1] > 0.5, speeds, tolerance)
 
 
@@ -120,7 +121,7 @@ def faster(r: StudyResults) -> Verdict:
     b, p = r.speed("bennett", "forward"), r.speed("planar", "forward")
     if not (b and p):
         return replace(v, detail="needs the forward capability test (top speed) of bennett and planar")
-    stat = _top_speed_stat(b[0].speeds, b[0].tolerance)
+    stat = top_speed_stat(b[0].speeds, b[0].tolerance)
     ib, ip, d = _pair(r, "top speed forward", [t.packed() for t in b], [t.packed() for t in p], stat)
     gain = ib.mean / ip.mean - 1.0 if ip.mean > 0 else math.nan
     verdict = (REPRODUCED if d.lo > 0 and gain >= SPEED_GAIN_BOUND else DIRECTION if d.lo > 0 else NOT)

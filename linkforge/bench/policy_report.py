@@ -12,7 +12,15 @@ import numpy as np
 
 from linkforge.bench.bootstrap import Interval, limb_interval
 from linkforge.bench.capability import top_speed
-from linkforge.bench.claims import COMPLETION_BOUND, claims_section, fmt, judge, matched_cot_stat, pct
+from linkforge.bench.claims import (
+    COMPLETION_BOUND,
+    claims_section,
+    fmt,
+    judge,
+    matched_cot_stat,
+    pct,
+    top_speed_stat,
+)
 from linkforge.bench.policy_results import PolicyResult, StudyResults, course_runs, speed_tests
 from linkforge.export.writer import read_json_or_none
 
@@ -52,8 +60,7 @@ def _top_speeds(res: StudyResults, limb: str, d: str) -> Interval | None:
     if not tests:
         return None
     t0 = tests[0]
-    return _iv(res, f"top speed {limb} {d}", [t.packed() for t in tests],
-               lambda x: top_speed(x[..., 0], x[..., 1] > 0.5, t0.speeds, t0.tolerance))
+    return _iv(res, f"top speed {limb} {d}", [t.packed() for t in tests], top_speed_stat(t0.speeds, t0.tolerance))
 
 
 def _limb_rows(res: StudyResults) -> list[str]:

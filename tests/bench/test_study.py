@@ -139,12 +139,16 @@ def test_config_refusals(tmp_path):
             load_study_config(path=bad)
 
 
-GPU_TINY = """
+# the cheapest capability test: one speed, no warm-up, 0.2 s
+QUICK_CAPABILITY = """
 [capability]
 speeds = [0.4]
 matched_speeds = [0.4]
 warmup = 0.0
 duration = 0.2
+"""
+
+GPU_TINY = QUICK_CAPABILITY + """
 [traverse]
 directions = ["forward"]
 time_limit = 0.5
@@ -202,11 +206,7 @@ ONE_EACH = """
 policies = 1
 [train.pretrain]
 iterations = 0
-[capability]
-speeds = [0.4]
-matched_speeds = [0.4]
-warmup = 0.0
-duration = 0.2
+""" + QUICK_CAPABILITY + """
 [traverse]
 directions = ["forward"]
 time_limit = 1.0
