@@ -29,6 +29,7 @@ from linkforge.terrain.course import COURSE_SEED
 # the capability test reaches 2 m/s forward and sideways: training commands must cover it (the rl
 # config's default is +-1 m/s, where every limb tracks the course's 1 m/s)
 WIDE_COMMANDS = {"commands": {"lin_vel_x": [-2.0, 2.0], "lin_vel_y": [-2.0, 2.0]}}
+NARROW_COMMANDS = {"commands": {"lin_vel_x": [-1.0, 1.0], "lin_vel_y": [-1.0, 1.0]}}
 TRAVERSE = {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0, "stall_time": 20.0,
             "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN, "heldout_seeds": [1, 2]}
 # validation surfaces for the best-of-K export: the course's layout with rough surfaces neither the
@@ -49,9 +50,11 @@ PRESETS: dict = {
             "terrain": "rough",  # legged_gym's mixture, the paper's training terrain; held out from the course
             "model": "closed",
             "envs": 512,
-            # placeholders of the budget (iterations of each stage), to be set from a measured run
-            "pretrain": {"terrain": "flat", "iterations": 150},
-            "iterations": 200,
+            # the budget of one policy: from scratch on flat ground at the rl config's +-1 m/s commands (a
+            # Bennett policy of this recipe first walks at 150 iterations: benchmarks/train.py), then the
+            # rough fine-tune at the tested command range; K = 3 policies per limb fit the 2 cores in about 2 h
+            "pretrain": {"terrain": "flat", "iterations": 150, "overrides": copy.deepcopy(NARROW_COMMANDS)},
+            "iterations": 150,
             "backend": "mujoco",
             "device": "cpu",
             # with pretrain iterations 0: "shipped" fine-tunes examples/policies/<limb>, a path (may contain
@@ -163,8 +166,10 @@ def _validate_train(cfg: dict) -> None:
     for k in ("envs", "iterations"):
         _int_in(f"train {k}", t[k], 1, 10**7)
     pre = t.get("pretrain")
-    if not (isinstance(pre, dict) and set(pre) == {"terrain", "iterations"}):
-        raise BenchError(f"train pretrain = {pre!r} is invalid: it must be a table of terrain and iterations")
+    if not (isinstance(pre, dict) and {"terrain", "iterations"} <= set(pre) <= {"terrain", "iterations", "overrides"}
+            and isinstance(pre.get("overrides", {}), dict)):
+        raise BenchError(f"train pretrain = {pre!r} is invalid: it must be a table of terrain, iterations and "
+                         "(optional) overrides, a table of rl config sections")
     _int_in("train pretrain iterations", pre["iterations"], 0, 10**7, " (0: no pre-training stage)")
     if not pre["iterations"]:
         for limb in cfg["limbs"]:

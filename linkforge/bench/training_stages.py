@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import shutil
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from linkforge.bench.presets import init_source
@@ -51,6 +51,7 @@ class Run:
     terrain: str
     iterations: int
     init: str | None  # a checkpoint relative to the study folder, an absolute policy path, or None (scratch)
+    overrides: dict = field(default_factory=dict)  # this stage's rl config over train.overrides (pretrain.overrides)
 
     @property
     def checkpoint(self) -> str:
@@ -61,7 +62,8 @@ def pretrain_run(cfg: dict, p: Policy) -> Run | None:
     pre = cfg["train"]["pretrain"]
     if not int(pre["iterations"]):
         return None
-    return Run(f"pretrain/{p.name}", p.limb, p.seed, pre["terrain"], int(pre["iterations"]), None)
+    return Run(f"pretrain/{p.name}", p.limb, p.seed, pre["terrain"], int(pre["iterations"]), None,
+               pre.get("overrides", {}))
 
 
 def finetune_run(cfg: dict, p: Policy) -> Run:
@@ -127,6 +129,7 @@ def train_stage(root: Path, cfg: dict, run: Run, say, fresh: bool = False, nthre
         keep = {k: v for k, v in tcfg.items() if k not in ("limb", "pretrain", "terrain", "iterations", "init_from")}
         return {"train": keep, "terrain": run.terrain, "iterations": run.iterations,
                 "limb_overrides": tcfg.get("limb", {}).get(run.limb, {}), "seed": run.seed,
+                **({"stage_overrides": run.overrides} if run.overrides else {}),
                 # the robot, not the bytes of its build: a study resumed on another CPU keeps its trainings
                 "robot": fingerprint_key(model_fingerprint(root / "build" / run.limb / "mjcf" / "robot.xml")),
                 "init_from": sha256_file(weights_file(root / run.init)) if run.init is not None else None}
@@ -145,7 +148,7 @@ def train_stage(root: Path, cfg: dict, run: Run, say, fresh: bool = False, nthre
             write_atomic(marker, json.dumps({"inputs": want}) + "\n")
         else:
             say(f"{run.stage}: resuming from {latest_checkpoint(run_dir).name}")
-        over = deep_merge(tcfg.get("overrides", {}), tcfg.get("limb", {}).get(run.limb, {}))
+        over = deep_merge(deep_merge(tcfg.get("overrides", {}), run.overrides), tcfg.get("limb", {}).get(run.limb, {}))
         if nthread is not None:
             over = deep_merge(over, {"env": {"nthread": int(nthread)}})
         train(limb=run.limb, model=tcfg["model"], terrain=run.terrain, envs=int(tcfg["envs"]),
