@@ -7,6 +7,13 @@ and the first checkpoint that walks. Without --run it trains one first:
 
     .venv/bin/python benchmarks/train.py --run runs/bennett_flat
     .venv/bin/python benchmarks/train.py --limb bennett --out runs/ttw_bennett   # trains, then measures
+
+Side by side with another commit (`--baseline REV`): for each limb of `--limbs`, the working tree's
+code and REV's (checked out into a temporary git worktree) train from scratch at the same time, one
+thread each, so both see the machine's load; then both runs are measured with the working tree's
+evaluator and the ratio of their times to walk is printed:
+
+    .venv/bin/python benchmarks/train.py --baseline HEAD~3 --limbs bennett,planar,spherical --out runs/ttw_vs
 """
 
 from __future__ import annotations
@@ -59,6 +66,51 @@ def measure(run: Path, robots: int, seconds: float, every: int = 1, stop_at_firs
     return rows
 
 
+def first_walk(rows: list[dict]) -> dict | None:
+    return next((r for r in rows if r["walks"]), None)
+
+
+def _train_cmd(python: str, limb: str, iterations: int, out: Path, threads: int) -> list[str]:
+    return [python, "-m", "linkforge.cli", "train", "--limb", limb, "--terrain", "flat", "--iterations", str(iterations),
+            "--threads", str(threads), "--out", str(out), "--quiet"]
+
+
+def side_by_side(baseline: str, limbs: list[str], out: Path, iterations: int, robots: int, seconds: float) -> list[dict]:
+    """Each limb trained by this tree and by `baseline` at once (one thread each), then measured alike."""
+    import os
+    import tempfile
+
+    repo = Path(__file__).resolve().parents[1]
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="ttw_baseline_") as tmp:
+        wt = Path(tmp) / "tree"
+        subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(wt), baseline], check=True,
+                       capture_output=True)
+        try:
+            for limb in limbs:
+                runs = {"this tree": (repo, out / f"{limb}_this"), f"baseline {baseline}": (wt, out / f"{limb}_baseline")}
+                procs = [subprocess.Popen(_train_cmd(sys.executable, limb, iterations, run.absolute(), 1), cwd=tree,
+                                          env=dict(os.environ, PYTHONPATH=str(tree)))
+                         for tree, run in runs.values()]
+                if any(p.wait() for p in procs):
+                    raise SystemExit(f"a training of {limb} failed")
+                walk = {name: first_walk(measure(run, robots, seconds)) for name, (_, run) in runs.items()}
+                a, b = walk["this tree"], walk[f"baseline {baseline}"]
+                row = {"limb": limb, "this_min": a and a["wall_min"], "baseline_min": b and b["wall_min"],
+                       "this_iteration": a and a["iteration"], "baseline_iteration": b and b["iteration"]}
+                rows.append(row)
+        finally:
+            subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", str(wt)], check=False)
+    print(f"\ntime to walk, one thread per run, side by side with {baseline}:")
+    print("| limb | this tree (min, iteration) | baseline (min, iteration) | ratio |\n|---|---|---|---|")
+    for r in rows:
+        ratio = (f"{r['this_min'] / r['baseline_min']:.2f}" if r["this_min"] and r["baseline_min"] else "n/a")
+        fmt = lambda m, i: "not reached" if m is None else f"{m:.1f} ({i})"  # noqa: E731
+        print(f"| {r['limb']} | {fmt(r['this_min'], r['this_iteration'])} | "
+              f"{fmt(r['baseline_min'], r['baseline_iteration'])} | {ratio} |")
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--run", type=Path, default=None, help="An existing run directory to measure.")
@@ -71,14 +123,18 @@ def main(argv=None):
     ap.add_argument("--first", action="store_true", help="Stop at the first checkpoint that walks.")
     ap.add_argument("--from-iter", type=int, default=0, help="Skip checkpoints before this iteration.")
     ap.add_argument("--json", type=Path, default=None)
+    ap.add_argument("--baseline", default=None, help="A git revision to train side by side with (see above).")
+    ap.add_argument("--limbs", default="bennett", help="Limbs of --baseline, comma-separated.")
     args = ap.parse_args(argv)
+    if args.baseline:
+        return side_by_side(args.baseline, args.limbs.split(","), args.out, args.iterations, args.robots, args.seconds)
     run = args.run
     if run is None:
         run = args.out
         subprocess.run([sys.executable, "-m", "linkforge.cli", "train", "--limb", args.limb, "--terrain", "flat",
                         "--iterations", str(args.iterations), "--out", str(run), "--quiet"], check=True)
     rows = measure(run, args.robots, args.seconds, args.every, args.first, args.from_iter)
-    first = next((r for r in rows if r["walks"]), None)
+    first = first_walk(rows)
     if first:
         print(f"time to walk: {first['wall_min']:.1f} min of training ({first['steps'] / 1e6:.2f} M robot-steps, "
               f"{first['checkpoint']}): {first['forward_speed']:.2f} m/s at a {SPEED} m/s command, "
