@@ -24,7 +24,7 @@ from pathlib import Path
 
 import torch
 
-from linkforge.rl.runner import train
+from linkforge.rl.runner import TrainRequest, train
 
 
 def one(limb: str, envs: int, iterations: int, variant: str, threads: int) -> list[dict]:
@@ -50,8 +50,9 @@ def one(limb: str, envs: int, iterations: int, variant: str, threads: int) -> li
             trainer.alg.update = update
 
     with tempfile.TemporaryDirectory(prefix="linkforge-ppo-") as tmp:
-        train(limb=limb, terrain="flat", envs=envs, iterations=iterations, out=Path(tmp) / "run",
-              overrides=over | {"train": {"save_interval": 10**6}}, callback=stats.append, on_start=on_start)
+        train(TrainRequest(limb=limb, terrain="flat", envs=envs, iterations=iterations, out=Path(tmp) / "run",
+                           overrides=over | {"train": {"save_interval": 10**6}}),
+              callback=stats.append, on_start=on_start)
     return stats[1:]  # the first iteration warms up (allocations, the first resets)
 
 

@@ -7,9 +7,7 @@ arguments raise LinkforgeError, which the CLI group turns into one stderr line a
 from __future__ import annotations
 
 import logging
-import math
 import os
-import time
 from pathlib import Path
 
 import click
@@ -115,10 +113,6 @@ def _check_policy_files(path: Path, what: str) -> None:
     check_run_config(p.parent / "config.json", f"{what} config")
 
 
-def _num(v, fmt="{:.3g}"):
-    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt.format(v)
-
-
 @click.command()
 @robot_options
 @click.option("--model", "model", type=click.Choice(MODELS), default="closed", show_default=True,
@@ -164,73 +158,32 @@ def train(ctx, design_path, limb, type_, a, b, alpha, beta, branch, preset, whee
       linkforge train --limb bennett --terrain course-types --init-from examples/policies/bennett --out runs/b_ct
     """
     from rich.console import Console
-    from rich.live import Live
-    from rich.table import Table
 
-    from linkforge.progress import duration, time_left
+    from linkforge.inputs import mujoco_log_to
     from linkforge.rl.design_args import train_design
+    from linkforge.rl.runner import TrainRequest
     from linkforge.rl.runner import train as run_train
+    from linkforge.rl.train_panel import TrainPanel, num
 
     design = train_design(ctx, ctx.params)
     robot = _check_train_inputs(design, model, terrain, envs, iterations, backend, device, seed, out, resume,
                                 config_path, threads, init_from)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    console = Console(stderr=True)
-    t0 = time.time()
-    live = {"obj": None}
-    first = {"it": 0, "t": t0}  # where and when this process's iterations began (after the env is built)
-
-    def table(st):
-        t = Table(title=f"linkforge train {robot} ({model}, {terrain}) -> {out}", expand=False)
-        for col in ("iter", "env steps/s", "mean reward", "ep length", "terrain lvl", "energy/ep (J)",
-                    "unstable", "falls", "elapsed", "left"):
-            t.add_column(col, justify="right")
-        t.add_row(f"{st['iteration']}/{st['end']}", _num(st.get("env_steps_per_s"), "{:.0f}"),
-                  _num(st.get("mean_reward")), _num(st.get("mean_episode_length"), "{:.0f}"),
-                  _num(st.get("terrain_level"), "{:.2f}"), _num(st.get("energy_J"), "{:.1f}"),
-                  str(st.get("unstable_total", 0)), str(st.get("falls_total", 0)), f"{time.time() - t0:.0f} s",
-                  _left(st))
-        return t
-
-    def _left(st):
-        return duration(time_left(first["it"], st["iteration"], st["end"], time.time() - first["t"]))
-
-    def on_start(env, trainer, total):
-        first["it"], first["t"] = int(trainer.iteration), time.time()
-        console.print(f"[bold]{env.num_envs}[/] robots, {env.num_actions} actions, {env.num_obs} observations, "
-                      f"policy dt {env.dt:g} s, backend {env.cfg['env']['backend']}; iteration "
-                      f"{trainer.iteration} of {total}")
-
-    def cb(st):
-        if quiet:
-            if st["iteration"] % 10 == 0 or st["iteration"] == st["end"]:
-                console.print(f"it {st['iteration']}/{st['end']}  {st['env_steps_per_s']:.0f} steps/s  reward "
-                              f"{_num(st.get('mean_reward'))}  len {_num(st.get('mean_episode_length'), '{:.0f}')}  "
-                              f"energy {_num(st.get('energy_J'), '{:.1f}')} J  unstable {st['unstable_total']}  "
-                              f"falls {st['falls_total']}  {time.time() - t0:.0f} s, {_left(st)} left")
-            return
-        if live["obj"] is None:
-            live["obj"] = Live(table(st), console=console, refresh_per_second=2)
-            live["obj"].start()
-        live["obj"].update(table(st))
-
+    panel = TrainPanel(Console(stderr=True), f"linkforge train {robot} ({model}, {terrain}) -> {out}", quiet)
     overrides = {"train": {"save_interval": save_interval}} if save_interval else {}
     if threads:
         overrides["env"] = {"nthread": threads}
-    from linkforge.inputs import mujoco_log_to
-
     absolute = [None if p is None else Path(p).absolute() for p in (out, config_path, init_from)]
+    request = TrainRequest(limb=None, design=design, model=model, terrain=terrain, envs=envs, iterations=iterations,
+                           backend=backend, device=device, seed=seed, out=absolute[0], resume=resume,
+                           overrides=overrides, config_path=absolute[1], init_from=absolute[2])
     try:
         with mujoco_log_to(absolute[0]):  # MuJoCo's warnings log goes into the run, not the cwd
-            stats = run_train(limb=None, design=design, model=model, terrain=terrain, envs=envs, iterations=iterations,
-                              backend=backend, device=device, seed=seed, out=absolute[0], resume=resume,
-                              overrides=overrides, callback=cb, on_start=on_start, config_path=absolute[1],
-                              init_from=absolute[2])
+            stats = run_train(request, callback=panel.on_iteration, on_start=panel.on_start)
     finally:
-        if live["obj"] is not None:
-            live["obj"].stop()
+        panel.close()
     click.echo(f"trained {stats.get('iteration', '?')} iterations into {out} "
-               f"(mean reward {_num(stats.get('mean_reward'))}, {stats.get('unstable_total', 0)} unstable resets)")
+               f"(mean reward {num(stats.get('mean_reward'))}, {stats.get('unstable_total', 0)} unstable resets)")
 
 
 def _check_train_inputs(design, model, terrain, envs, iterations, backend, device, seed, out, resume, config_path,

@@ -18,6 +18,7 @@ import os
 import statistics
 import time
 from collections import deque
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import torch
@@ -193,119 +194,70 @@ def _tb_name(k: str) -> str:
     return f"Train/{k}"
 
 
-def train(limb: str | None = "bennett", model: str = "closed", terrain: str = "flat", envs: int | None = None,
-          iterations: int | None = None, backend: str = "mujoco", device: str = "cpu", seed: int = 0,
-          out: Path | str = "runs/default", resume: bool = False, overrides: dict | None = None,
-          callback=None, on_start=None, config_path: Path | None = None, cache_dir: Path | None = None,
-          init_from: Path | str | None = None, design=None) -> dict:
-    """Train one policy into `out` (config.json, design.json, robot.xml, checkpoints/, tb/, status.json).
+@dataclass(frozen=True)
+class TrainRequest:
+    """One training run, as the CLI, a study or a sweep asks for it.
 
     design: the robot (a RobotDesign); None: the preset of `limb`. Its limb config (linkforge.rl.robot.limb_of)
     is the TOML the run starts from. A resumed run keeps its recorded robot: a design given with it must equal it.
     init_from: start from another run's actor and critic (linkforge.rl.warmstart); a new run only.
-
     iterations is the run's total: a resumed run stops where the uninterrupted one would have.
-    """
-    from linkforge.rl.config import ConfigError, load_config, merge
-    from linkforge.rl.env import LinkforgeEnv
-    from linkforge.rl.robot import canonical, design_of_env, first_difference, limb_of
+    overrides: config sections merged over the limb's TOML (or `config_path`'s)."""
 
-    out = Path(out)
-    cfg_file = out / "config.json"
-    world = int(os.environ.get("WORLD_SIZE", "1"))
-    if world > 1:
-        # torchrun: one process per GPU, each its own worlds and seed; rank 0 logs and checkpoints
+    limb: str | None = "bennett"
+    model: str = "closed"
+    terrain: str = "flat"
+    envs: int | None = None
+    iterations: int | None = None
+    backend: str = "mujoco"
+    device: str = "cpu"
+    seed: int = 0
+    out: Path | str = "runs/default"
+    resume: bool = False
+    overrides: dict | None = None
+    config_path: Path | None = None
+    cache_dir: Path | None = None
+    init_from: Path | str | None = None
+    design: object = None
+
+    def distributed(self) -> TrainRequest:
+        """Under torchrun (WORLD_SIZE > 1) one process per GPU, each its own worlds and seed (rank 0 logs and
+        checkpoints): this process's device and seed."""
+        if int(os.environ.get("WORLD_SIZE", "1")) <= 1:
+            return self
         rank, local = int(os.environ.get("RANK", "0")), int(os.environ.get("LOCAL_RANK", "0"))
-        if device in ("cuda", "gpu"):
-            device = f"cuda:{local}"
-        seed = int(seed) + rank
-    if resume and init_from is not None:
+        device = f"cuda:{local}" if self.device in ("cuda", "gpu") else self.device
+        return replace(self, device=device, seed=int(self.seed) + rank)
+
+
+def train(request: TrainRequest | None = None, /, *, callback=None, on_start=None, **fields) -> dict:
+    """Train one policy into `request.out` (config.json, design.json, robot.xml, checkpoints/, tb/, status.json).
+
+    The request is a TrainRequest, or its fields as keywords. callback(stats) after each iteration;
+    on_start(env, trainer, total) once the robot is built and before the first iteration."""
+    if request is None:
+        request = TrainRequest(**fields)
+    elif fields:
+        raise TypeError(f"train() takes a TrainRequest or its fields, not both: {sorted(fields)}")
+    req = request.distributed()
+    out = Path(req.out)
+    if req.resume and req.init_from is not None:
         raise RunError("init-from starts a new run: a resumed run continues from its own checkpoint")
-    if resume:
-        if not cfg_file.exists():
-            raise RunError(f"run = {str(out)!r} has no config.json to resume from (start it without --resume)")
-        cfg = json.loads(cfg_file.read_text())
-        if envs is not None and int(envs) != cfg["env"]["num_envs"]:
-            raise ConfigError(f"envs = {envs} differs from the run's {cfg['env']['num_envs']}: a resumed run keeps its envs")
-        if design is not None:
-            diff = first_difference(canonical(design).to_dict(), design_of_env(cfg["env"], "run config").to_dict())
-            if diff:
-                raise RunError(f"run = {str(out)!r} was trained on another robot ({diff}): a resumed run keeps its "
-                               "robot (leave the robot options out, or train a new run)")
-    else:
-        if envs is not None and (int(envs) != envs or envs < 1):
-            raise ConfigError(f"envs = {envs!r} is invalid: must be an integer >= 1")
-        if iterations is not None and iterations < 1:
-            raise ConfigError(f"iterations = {iterations!r} is invalid: must be >= 1")
-        over = {"env": {"model": model, "backend": backend, "device": device, "seed": int(seed)},
-                "terrain": {"kind": terrain}}
-        if envs is not None:
-            over["env"]["num_envs"] = int(envs)
-        if terrain != "flat":
-            over["terrain"]["measure_heights"] = True
-        if iterations is not None:
-            over["train"] = {"max_iterations": int(iterations)}
-        if design is None:
-            from linkforge.design.presets import for_limb
-
-            design = for_limb(limb or "bennett")
-        design = canonical(design)
-        cfg = load_config(limb_of(design), merge(over, overrides or {}), path=config_path)
-        cfg["env"]["design"] = design.to_dict()  # what every consumer of the run rebuilds
-        if latest_checkpoint(out) is not None:
-            raise RunError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
-        if init_from is not None:
-            from linkforge.rl.warmstart import load_weights
-
-            source = load_weights(init_from)  # refuse a bad source before the run directory exists
-            from linkforge.paths import shown
-
-            # recorded with the run (and its shipped policy): relative to the run, a shipped policy by its path
-            cfg["env"]["init_from"] = shown(init_from, out)
-    if iterations is not None:
-        cfg["train"]["max_iterations"] = int(iterations)
-    if world > 1:
-        cfg["env"]["seed"] = int(seed)
-        cfg["env"]["device"] = device
+    cfg, source = (_resumed_config(req, out), None) if req.resume else _new_config(req, out)
+    if req.iterations is not None:
+        cfg["train"]["max_iterations"] = int(req.iterations)
+    if int(os.environ.get("WORLD_SIZE", "1")) > 1:
+        cfg["env"]["seed"] = int(req.seed)
+        cfg["env"]["device"] = req.device
     torch.manual_seed(int(cfg["env"]["seed"]))
     if int(cfg["env"]["nthread"]) > 0:
         # one thread per run on a shared machine: no thread pools spinning against each other
         torch.set_num_threads(int(cfg["env"]["nthread"]))
-    env = LinkforgeEnv(cfg, cache_dir=cache_dir)
-    if init_from is not None and int(source.get("num_actions", env.num_actions)) != env.num_actions:
-        env.close()
-        raise RunError(f"init-from = {str(init_from)!r} was trained on a robot with {source['num_actions']} actions; "
-                       f"this robot ({design_of_env(cfg['env']).name}) has {env.num_actions}: a policy continues "
-                       "only on a robot with as many motors")
-    out.mkdir(parents=True, exist_ok=True)  # the run directory appears only once the robot is built
-    # a kill while writing leaves model_N.pt.tmp<pid> (or config.json.tmp<pid>); the complete files stay
-    for stale in [*out.glob("*.tmp[0-9]*"), *(out / "checkpoints").glob("model_*.pt.tmp[0-9]*")]:
-        stale.unlink(missing_ok=True)
-    from linkforge.export.fingerprint import fingerprint_differences, model_fingerprint
-
-    sha = _record_robot(env, out, design_of_env(cfg["env"]))
-    fingerprint = model_fingerprint(env.robot_xml)  # the robot, as play and the benchmarks compare it
-    if not resume:
-        cfg["env"]["robot_sha256"] = sha
-        cfg["env"]["robot_fingerprint"] = fingerprint
-        atomic_write_text(cfg_file, json.dumps(cfg, indent=1) + "\n")
-    elif cfg["env"].get("robot_fingerprint"):
-        diffs = fingerprint_differences(cfg["env"]["robot_fingerprint"], fingerprint)
-        if diffs:
-            log.warning("the robot model changed since this run started (%s: %s): resuming on the new one",
-                        env.robot_xml, diffs[0])
-    dev = cfg["env"]["device"] if cfg["env"]["backend"] == "warp" else device
+    env = _build_env(req, cfg, source)
+    _open_run_dir(env, out, cfg, req.resume)
+    dev = cfg["env"]["device"] if cfg["env"]["backend"] == "warp" else req.device
     trainer = Trainer(env, cfg, out, device=dev)
-    if resume:
-        ck = latest_checkpoint(out)
-        if ck is not None:
-            trainer.load(ck)
-            log.info("resumed from %s (iteration %d)", ck, trainer.iteration)
-    elif init_from is not None:
-        from linkforge.rl.warmstart import warm_start
-
-        src = warm_start(trainer.alg, init_from)
-        log.info("initialised from %s (iteration %d, %d observations)", src["file"], src["iteration"], src["obs_dim"])
+    _start_from(trainer, req, out)
     total = int(cfg["train"]["max_iterations"])
     if on_start is not None:
         on_start(env, trainer, total)
@@ -316,6 +268,117 @@ def train(limb: str | None = "bennett", model: str = "closed", terrain: str = "f
         env.close()
     stats["run_dir"] = str(out)
     return stats
+
+
+def _resumed_config(req: TrainRequest, out: Path) -> dict:
+    """The config a resumed run recorded, refused where the request asks for other envs or another robot."""
+    from linkforge.rl.config import ConfigError
+    from linkforge.rl.robot import canonical, design_of_env, first_difference
+
+    cfg_file = out / "config.json"
+    if not cfg_file.exists():
+        raise RunError(f"run = {str(out)!r} has no config.json to resume from (start it without --resume)")
+    cfg = json.loads(cfg_file.read_text())
+    envs = req.envs
+    if envs is not None and int(envs) != cfg["env"]["num_envs"]:
+        raise ConfigError(f"envs = {envs} differs from the run's {cfg['env']['num_envs']}: a resumed run keeps its envs")
+    if req.design is not None:
+        diff = first_difference(canonical(req.design).to_dict(), design_of_env(cfg["env"], "run config").to_dict())
+        if diff:
+            raise RunError(f"run = {str(out)!r} was trained on another robot ({diff}): a resumed run keeps its "
+                           "robot (leave the robot options out, or train a new run)")
+    return cfg
+
+
+def _new_config(req: TrainRequest, out: Path) -> tuple[dict, dict | None]:
+    """A new run's config (the robot's limb TOML, the request's choices, its overrides) and the weights it starts
+    from (init_from's, read now so a bad source is refused before the run directory exists), or None."""
+    from linkforge.rl.config import ConfigError, load_config, merge
+    from linkforge.rl.robot import canonical, limb_of
+
+    envs, iterations = req.envs, req.iterations
+    if envs is not None and (int(envs) != envs or envs < 1):
+        raise ConfigError(f"envs = {envs!r} is invalid: must be an integer >= 1")
+    if iterations is not None and iterations < 1:
+        raise ConfigError(f"iterations = {iterations!r} is invalid: must be >= 1")
+    over = {"env": {"model": req.model, "backend": req.backend, "device": req.device, "seed": int(req.seed)},
+            "terrain": {"kind": req.terrain}}
+    if envs is not None:
+        over["env"]["num_envs"] = int(envs)
+    if req.terrain != "flat":
+        over["terrain"]["measure_heights"] = True
+    if iterations is not None:
+        over["train"] = {"max_iterations": int(iterations)}
+    design = req.design
+    if design is None:
+        from linkforge.design.presets import for_limb
+
+        design = for_limb(req.limb or "bennett")
+    design = canonical(design)
+    cfg = load_config(limb_of(design), merge(over, req.overrides or {}), path=req.config_path)
+    cfg["env"]["design"] = design.to_dict()  # what every consumer of the run rebuilds
+    if latest_checkpoint(out) is not None:
+        raise RunError(f"run = {str(out)!r} already holds checkpoints: pass --resume, or choose another --out")
+    if req.init_from is None:
+        return cfg, None
+    from linkforge.paths import shown
+    from linkforge.rl.warmstart import load_weights
+
+    source = load_weights(req.init_from)
+    # recorded with the run (and its shipped policy): relative to the run, a shipped policy by its path
+    cfg["env"]["init_from"] = shown(req.init_from, out)
+    return cfg, source
+
+
+def _build_env(req: TrainRequest, cfg: dict, source: dict | None):
+    """The robots' env, refused where the weights to start from drive another number of motors."""
+    from linkforge.rl.env import LinkforgeEnv
+    from linkforge.rl.robot import design_of_env
+
+    env = LinkforgeEnv(cfg, cache_dir=req.cache_dir)
+    if source is not None and int(source.get("num_actions", env.num_actions)) != env.num_actions:
+        env.close()
+        raise RunError(f"init-from = {str(req.init_from)!r} was trained on a robot with {source['num_actions']} "
+                       f"actions; this robot ({design_of_env(cfg['env']).name}) has {env.num_actions}: a policy "
+                       "continues only on a robot with as many motors")
+    return env
+
+
+def _open_run_dir(env, out: Path, cfg: dict, resume: bool) -> None:
+    """The run directory, made once the robot is built: the robot recorded, a new run's config.json written
+    (with the robot's sha256 and fingerprint); a resumed run on a changed robot is warned about."""
+    from linkforge.export.fingerprint import fingerprint_differences, model_fingerprint
+    from linkforge.rl.robot import design_of_env
+
+    out.mkdir(parents=True, exist_ok=True)
+    # a kill while writing leaves model_N.pt.tmp<pid> (or config.json.tmp<pid>); the complete files stay
+    for stale in [*out.glob("*.tmp[0-9]*"), *(out / "checkpoints").glob("model_*.pt.tmp[0-9]*")]:
+        stale.unlink(missing_ok=True)
+    sha = _record_robot(env, out, design_of_env(cfg["env"]))
+    fingerprint = model_fingerprint(env.robot_xml)  # the robot, as play and the benchmarks compare it
+    if not resume:
+        cfg["env"]["robot_sha256"] = sha
+        cfg["env"]["robot_fingerprint"] = fingerprint
+        atomic_write_text(out / "config.json", json.dumps(cfg, indent=1) + "\n")
+    elif cfg["env"].get("robot_fingerprint"):
+        diffs = fingerprint_differences(cfg["env"]["robot_fingerprint"], fingerprint)
+        if diffs:
+            log.warning("the robot model changed since this run started (%s: %s): resuming on the new one",
+                        env.robot_xml, diffs[0])
+
+
+def _start_from(trainer: Trainer, req: TrainRequest, out: Path) -> None:
+    """A resumed run continues from its newest checkpoint; a new one with init_from from those weights."""
+    if req.resume:
+        ck = latest_checkpoint(out)
+        if ck is not None:
+            trainer.load(ck)
+            log.info("resumed from %s (iteration %d)", ck, trainer.iteration)
+    elif req.init_from is not None:
+        from linkforge.rl.warmstart import warm_start
+
+        src = warm_start(trainer.alg, req.init_from)
+        log.info("initialised from %s (iteration %d, %d observations)", src["file"], src["iteration"], src["obs_dim"])
 
 
 def _record_robot(env, out: Path, design) -> str:

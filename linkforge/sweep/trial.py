@@ -55,7 +55,7 @@ def train_to_walk(design, run_dir: Path, spec: dict, on_iteration=None) -> dict:
     Checkpoints every train.eval_every iterations; each checkpoint (and the last) is checked with benchmarks/train.py's
     test (linkforge.sweep.metrics.WalkCheck) when walk.enabled. Returns the checkpoint to evaluate and the history."""
     from linkforge.rl.checkpoints import atomic_write_text, latest_checkpoint
-    from linkforge.rl.runner import train
+    from linkforge.rl.runner import TrainRequest, train
     from linkforge.sweep.metrics import WalkCheck
 
     t, w = spec["train"], spec["walk"]
@@ -92,10 +92,10 @@ def train_to_walk(design, run_dir: Path, spec: dict, on_iteration=None) -> dict:
     over = merge(t["overrides"], over)
     try:
         if walked is None and not (resume and resumed_from >= total):
-            train(design=design, model=t["model"], terrain=t["terrain"], envs=int(t["envs"]), iterations=total,
-                  backend=t["backend"], device=t["device"], seed=int(t["seed"]), out=run_dir, resume=resume,
-                  overrides=over, callback=cb, cache_dir=spec.get("cache_dir"),
-                  init_from=None if resume else spec.get("init_from"))
+            train(TrainRequest(design=design, model=t["model"], terrain=t["terrain"], envs=int(t["envs"]),
+                               iterations=total, backend=t["backend"], device=t["device"], seed=int(t["seed"]),
+                               out=run_dir, resume=resume, overrides=over, cache_dir=spec.get("cache_dir"),
+                               init_from=None if resume else spec.get("init_from")), callback=cb)
     except _Walked:
         pass
     finally:
