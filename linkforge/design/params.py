@@ -160,54 +160,12 @@ class LoopDesign:
             al = default_alpha_deg if alpha_deg is None else alpha_deg
             be = (180.0 - al) if beta_deg is None else beta_deg
             return cls("spherical", 0.0, 0.0, math.radians(al), math.radians(be), 0 if branch is None else branch)
-        # bennett
         given = sum(v is not None for v in (a, b, alpha_deg, beta_deg))
-        if given == 4:
-            return cls("bennett", a, b, math.radians(alpha_deg), math.radians(beta_deg), branch or 0)
         if given == 3:
-            if a is None:
-                a = b * math.sin(math.radians(alpha_deg)) / math.sin(math.radians(beta_deg))
-            elif b is None:
-                b = a * math.sin(math.radians(beta_deg)) / math.sin(math.radians(alpha_deg))
-            else:
-                # a / sin(alpha) = b / sin(beta): sin(alpha) = (a / b) sin(beta), sin(beta) = (b / a) sin(alpha)
-                if alpha_deg is None:
-                    s = (a / b) * math.sin(math.radians(beta_deg))
-                else:
-                    s = (b / a) * math.sin(math.radians(alpha_deg))
-                if not (0.0 < s <= 1.0):
-                    missing = "alpha" if alpha_deg is None else "beta"
-                    given_twist = "beta" if missing == "alpha" else "alpha"
-                    given_val = beta_deg if missing == "alpha" else alpha_deg
-                    raise DesignError(
-                        f"{missing} cannot be derived from a = {a:g} m, b = {b:g} m, {given_twist} = {given_val:g} deg: "
-                        f"a/sin(alpha) = b/sin(beta) needs sin({missing}) = {s:.6g}, which must lie in (0, 1]"
-                    )
-                x = math.degrees(math.asin(s))
-                # Of the two solutions (x, 180 - x) take the one that makes alpha + beta = 180 when
-                # a = b (equilateral), otherwise the acute one.
-                if alpha_deg is None:
-                    alpha_deg = 180.0 - x if abs(a - b) < 1e-12 else x
-                    if abs(alpha_deg - beta_deg) < 1e-9:
-                        alpha_deg = 180.0 - alpha_deg
-                else:
-                    beta_deg = 180.0 - x if abs(a - b) < 1e-12 else x
-                    if abs(alpha_deg - beta_deg) < 1e-9:
-                        beta_deg = 180.0 - beta_deg
-            return cls("bennett", a, b, math.radians(alpha_deg), math.radians(beta_deg), branch or 0)
-        # Fewer than three: the equilateral Bennett from the preset.
-        if alpha_deg is None and beta_deg is None:
-            alpha_deg = default_alpha_deg
-        if alpha_deg is None:
-            alpha_deg = 180.0 - beta_deg
-        if beta_deg is None:
-            beta_deg = 180.0 - alpha_deg
-        if a is None and b is None:
-            a = default_length
-        if a is None:
-            a = b * math.sin(math.radians(alpha_deg)) / math.sin(math.radians(beta_deg))
-        if b is None:
-            b = a * math.sin(math.radians(beta_deg)) / math.sin(math.radians(alpha_deg))
+            a, b, alpha_deg, beta_deg = _bennett_fourth(a, b, alpha_deg, beta_deg)
+        elif given < 3:
+            a, b, alpha_deg, beta_deg = _bennett_equilateral(a, b, alpha_deg, beta_deg, default_length,
+                                                             default_alpha_deg)
         return cls("bennett", a, b, math.radians(alpha_deg), math.radians(beta_deg), branch or 0)
 
     def to_dict(self) -> dict:
@@ -364,3 +322,54 @@ class RobotDesign:
             "limb": self.limb.to_dict(),
             "body": asdict(self.body),
         }
+
+
+def _bennett_fourth(a, b, alpha_deg, beta_deg) -> tuple[float, float, float, float]:
+    """A Bennett loop's a, b, alpha, beta (deg) from three of them: a / sin(alpha) = b / sin(beta)."""
+    if a is None:
+        return b * math.sin(math.radians(alpha_deg)) / math.sin(math.radians(beta_deg)), b, alpha_deg, beta_deg
+    if b is None:
+        return a, a * math.sin(math.radians(beta_deg)) / math.sin(math.radians(alpha_deg)), alpha_deg, beta_deg
+    # sin(alpha) = (a / b) sin(beta), sin(beta) = (b / a) sin(alpha)
+    if alpha_deg is None:
+        s = (a / b) * math.sin(math.radians(beta_deg))
+    else:
+        s = (b / a) * math.sin(math.radians(alpha_deg))
+    if not (0.0 < s <= 1.0):
+        missing = "alpha" if alpha_deg is None else "beta"
+        given_twist = "beta" if missing == "alpha" else "alpha"
+        given_val = beta_deg if missing == "alpha" else alpha_deg
+        raise DesignError(
+            f"{missing} cannot be derived from a = {a:g} m, b = {b:g} m, {given_twist} = {given_val:g} deg: "
+            f"a/sin(alpha) = b/sin(beta) needs sin({missing}) = {s:.6g}, which must lie in (0, 1]"
+        )
+    x = math.degrees(math.asin(s))
+    # Of the two solutions (x, 180 - x) take the one that makes alpha + beta = 180 when
+    # a = b (equilateral), otherwise the acute one.
+    if alpha_deg is None:
+        alpha_deg = 180.0 - x if abs(a - b) < 1e-12 else x
+        if abs(alpha_deg - beta_deg) < 1e-9:
+            alpha_deg = 180.0 - alpha_deg
+    else:
+        beta_deg = 180.0 - x if abs(a - b) < 1e-12 else x
+        if abs(alpha_deg - beta_deg) < 1e-9:
+            beta_deg = 180.0 - beta_deg
+    return a, b, alpha_deg, beta_deg
+
+
+def _bennett_equilateral(a, b, alpha_deg, beta_deg, default_length, default_alpha_deg):
+    """Fewer than three of a, b, alpha, beta (deg) given: the rest from the equilateral Bennett
+    (beta = 180 - alpha, a = default_length)."""
+    if alpha_deg is None and beta_deg is None:
+        alpha_deg = default_alpha_deg
+    if alpha_deg is None:
+        alpha_deg = 180.0 - beta_deg
+    if beta_deg is None:
+        beta_deg = 180.0 - alpha_deg
+    if a is None and b is None:
+        a = default_length
+    if a is None:
+        a = b * math.sin(math.radians(alpha_deg)) / math.sin(math.radians(beta_deg))
+    if b is None:
+        b = a * math.sin(math.radians(beta_deg)) / math.sin(math.radians(alpha_deg))
+    return a, b, alpha_deg, beta_deg
