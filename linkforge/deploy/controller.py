@@ -152,128 +152,163 @@ def _sleep_until(t: float) -> None:
         time.sleep(dt if dt > 0.002 else 0.0002)
 
 
+class _ControlLoop:
+    """One run on the bus: the policy, the robot, the servos and the IMU, and what a cycle hands the next."""
+
+    def __init__(self, req: DeployRequest, echo):
+        import torch
+
+        from linkforge.deploy import calibration
+        from linkforge.deploy.bus import ServoBus
+        from linkforge.deploy.observations import Observer
+        from linkforge.rl.policy import load_policy
+
+        torch.set_num_threads(1)
+        self.req, self.echo = req, echo
+        self.policy, cfg = load_policy(req.policy)
+        self.robot = robot_of(cfg, req.build)
+        c = cfg["control"]
+        self.observer = Observer(cfg, np.zeros(12), req.command)
+        self.cal = calibration.load(req.calibration, self.robot.design.name, self.robot.motor, req.ids)
+        self.period = float(cfg["sim"]["dt"]) * int(cfg["sim"]["decimation"])
+        self.scale, self.clip = float(c["action_scale"]), float(c["clip_actions"])
+        self.kp, self.kd = float(c["stiffness"]), float(c["damping"])
+        self.kt = self.robot.servo.torque_per_amp(self.robot.stall)
+        # the policy's training latency (control.action_latency): a cycle writes the targets of the
+        # cycle before, so that each acts one period after the read it came from, as in training
+        self.delay = int(c.get("action_latency", 0)) if req.latency == "trained" else 0
+        self.report = DeployReport()
+        self.bus = ServoBus(req.port, req.baud, req.ids, self.robot.servo)
+        self.imu = None
+        self.torque = False
+        self.t0 = None
+        self.last_action = np.zeros(12)
+        self.pending = np.zeros(12)
+        self.bad = 0  # failed or overrun cycles in a row
+
+    def start(self) -> None:
+        """Every servo answers, the IMU opens, the policy is warm; then (not in a dry run) the servos take their
+        limits, gains and watchdog and the torque goes on."""
+        import torch
+
+        from linkforge.deploy.imu import BNO055
+
+        req, bus, lim = self.req, self.bus, self.robot.limits
+        bus.open()
+        bus.ping_all()
+        self.imu = BNO055(req.imu_port)
+        warm = torch.zeros(1, len(self.observer(np.zeros(12), np.zeros(12), (1.0, 0.0, 0.0, 0.0), np.zeros(3),
+                                                np.zeros(12))[0]))
+        for _ in range(3):  # TorchScript optimizes on its first calls: not inside the first cycles
+            self.policy(warm)
+        self.observer.heading = None
+        if not req.dry_run:
+            lo = self.cal.counts(lim.motor[:, 0] + req.limit_margin * 0.5)
+            hi = self.cal.counts(lim.motor[:, 1] - req.limit_margin * 0.5)
+            bus.configure(req.action if req.action == "current" else "position", np.minimum(lo, hi),
+                          np.maximum(lo, hi), ct.gains_from_pd(self.kp, self.kd, self.robot.stall),
+                          max(1, min(127, req.watchdog_ms // 20)))
+            self.torque = True
+            bus.torque_on()
+            self.echo(f"torque on: {len(req.ids)} servos, {req.action} control at {1 / self.period:.0f} Hz")
+        if self.delay:
+            self.echo(f"targets act one period ({self.period * 1e3:.0f} ms) after their read, as the policy trained")
+
+    def cycles(self, stop) -> None:
+        """One cycle every period until req.seconds pass or `stop()` returns true."""
+        req, report, period = self.req, self.report, self.period
+        self.t0 = time.monotonic()
+        next_t = last_start = self.t0
+        while True:
+            start = time.monotonic()
+            if (req.seconds and start - self.t0 >= req.seconds) or (stop is not None and stop()):
+                break
+            if report.cycles:
+                report.periods_ms.append((start - last_start) * 1e3)
+            last_start = start
+            try:
+                counts, vel, _cur = self.bus.read_state()
+                quat, gyro = self.imu.read()
+            except BusError as exc:
+                self._hold(exc)
+                next_t += period
+                _sleep_until(next_t)
+                continue
+            self._act(start, counts, vel, quat, gyro)
+            next_t += period
+            if next_t < time.monotonic() - period:  # far behind: start the schedule again from now
+                next_t = time.monotonic()
+            _sleep_until(next_t)
+        report.seconds = time.monotonic() - self.t0
+
+    def _hold(self, exc: BusError) -> None:
+        """A cycle without the robot's state: no new targets (in current mode the current goes to 0)."""
+        self.bad += 1
+        self.report.held += 1
+        log.warning("hold (%d of %d): %s", self.bad, self.req.hold_cycles, exc)
+        if self.bad >= self.req.hold_cycles:
+            raise WatchdogError(f"{exc}; {self.bad} cycles in a row without the robot's state: torque off") from None
+        if self.torque and self.req.action == "current":
+            self.bus.release()
+            self.bus.sync_write("goal_current", [0] * 12)
+
+    def _act(self, start: float, counts, vel, quat, gyro) -> None:
+        """The observation, the policy and the targets written (unless a dry run); an overrun counts as held."""
+        import torch
+
+        req, cal, report, period = self.req, self.cal, self.report, self.period
+        q = cal.angles(counts)
+        qd = cal.sign * vel * ct.VELOCITY_UNIT
+        obs = self.observer(q, qd, quat, gyro, self.last_action)
+        action = self.policy(torch.as_tensor(obs, dtype=torch.float32))[0].numpy().astype(float)
+        action = np.clip(action, -self.clip, self.clip)
+        target = self.robot.limits.clip(self.scale * action, req.limit_margin)
+        if self.delay:
+            target, self.pending = self.pending, target
+        if not req.dry_run:
+            if req.action == "position":
+                self.bus.sync_write("goal_position", cal.counts(target))
+            else:
+                amps = (self.kp * (target - q) - self.kd * qd) / self.kt
+                limit = self.robot.servo.current_limit
+                self.bus.sync_write("goal_current", np.clip(np.rint(cal.sign * amps / ct.CURRENT_UNIT), -limit, limit))
+        self.last_action = action
+        done = time.monotonic()
+        report.latency_ms.append((done - start) * 1e3)
+        report.cycles += 1
+        overrun = done - start > period
+        self.bad = self.bad + 1 if overrun else 0
+        if overrun:
+            report.held += 1
+            log.warning("cycle overran its %.0f ms period (%.1f ms)", period * 1e3, (done - start) * 1e3)
+            if self.bad >= req.hold_cycles:
+                raise WatchdogError(f"{self.bad} cycles in a row overran the {period * 1e3:.0f} ms period: torque off")
+
+    def shutdown(self, clock: _SignalClock) -> None:
+        """Every way out: the torque off (each servo asked to confirm), the IMU and the bus closed."""
+        report, bus, n_ids = self.report, self.bus, len(self.req.ids)
+        if report.cycles and not report.seconds:
+            report.seconds = time.monotonic() - self.t0
+        if self.torque:
+            report.unconfirmed = bus.torque_off()
+            if clock.at is not None:
+                report.torque_off_ms = (bus.torque_off_sent - clock.at) * 1e3
+            n = n_ids - len(report.unconfirmed)
+            self.echo(f"torque off: {n} of {n_ids} servos confirmed"
+                      + (f" ({report.torque_off_ms:.1f} ms after the signal)" if report.torque_off_ms is not None else "")
+                      + (f"; not confirmed: {report.unconfirmed}" if report.unconfirmed else ""))
+        if self.imu is not None:
+            self.imu.close()
+        bus.close()
+
+
 def run(req: DeployRequest, echo=lambda msg: None, stop=None) -> DeployReport:
     """Run the policy on the bus until req.seconds pass, `stop()` returns true, or a signal."""
-    import torch
-
-    from linkforge.deploy import calibration
-    from linkforge.deploy.bus import ServoBus
-    from linkforge.deploy.imu import BNO055
-    from linkforge.deploy.observations import Observer
-    from linkforge.rl.policy import load_policy
-
-    torch.set_num_threads(1)
-    policy, cfg = load_policy(req.policy)
-    robot = robot_of(cfg, req.build)
-    c = cfg["control"]
-    observer = Observer(cfg, np.zeros(12), req.command)
-    cal = calibration.load(req.calibration, robot.design.name, robot.motor, req.ids)
-    period = float(cfg["sim"]["dt"]) * int(cfg["sim"]["decimation"])
-    scale, clip = float(c["action_scale"]), float(c["clip_actions"])
-    kp, kd = float(c["stiffness"]), float(c["damping"])
-    kt = robot.servo.torque_per_amp(robot.stall)
-    lim = robot.limits
-    report = DeployReport()
-    bus = ServoBus(req.port, req.baud, req.ids, robot.servo)
-    imu = None
-    torque = False
+    loop = _ControlLoop(req, echo)
     with _SignalClock() as clock:
         try:
-            bus.open()
-            bus.ping_all()
-            imu = BNO055(req.imu_port)
-            warm = torch.zeros(1, len(observer(np.zeros(12), np.zeros(12), (1.0, 0.0, 0.0, 0.0), np.zeros(3),
-                                               np.zeros(12))[0]))
-            for _ in range(3):  # TorchScript optimizes on its first calls: not inside the first cycles
-                policy(warm)
-            observer.heading = None
-            if not req.dry_run:
-                lo = cal.counts(lim.motor[:, 0] + req.limit_margin * 0.5)
-                hi = cal.counts(lim.motor[:, 1] - req.limit_margin * 0.5)
-                bus.configure(req.action if req.action == "current" else "position", np.minimum(lo, hi),
-                              np.maximum(lo, hi), ct.gains_from_pd(kp, kd, robot.stall),
-                              max(1, min(127, req.watchdog_ms // 20)))
-                torque = True
-                bus.torque_on()
-                echo(f"torque on: {len(req.ids)} servos, {req.action} control at {1 / period:.0f} Hz")
-            last_action = np.zeros(12)
-            # the policy's training latency (control.action_latency): a cycle writes the targets of the
-            # cycle before, so that each acts one period after the read it came from, as in training
-            delay = int(c.get("action_latency", 0)) if req.latency == "trained" else 0
-            pending = np.zeros(12)
-            if delay:
-                echo(f"targets act one period ({period * 1e3:.0f} ms) after their read, as the policy trained")
-            target = np.zeros(12)
-            bad = 0
-            t0 = time.monotonic()
-            next_t = last_start = t0
-            while True:
-                start = time.monotonic()
-                if (req.seconds and start - t0 >= req.seconds) or (stop is not None and stop()):
-                    break
-                if report.cycles:
-                    report.periods_ms.append((start - last_start) * 1e3)
-                last_start = start
-                try:
-                    counts, vel, _cur = bus.read_state()
-                    quat, gyro = imu.read()
-                except BusError as exc:
-                    bad += 1
-                    report.held += 1
-                    log.warning("hold (%d of %d): %s", bad, req.hold_cycles, exc)
-                    if bad >= req.hold_cycles:
-                        raise WatchdogError(f"{exc}; {bad} cycles in a row without the robot's state: "
-                                            "torque off") from None
-                    if torque and req.action == "current":
-                        bus.release()
-                        bus.sync_write("goal_current", [0] * 12)
-                    next_t += period
-                    _sleep_until(next_t)
-                    continue
-                q = cal.angles(counts)
-                qd = cal.sign * vel * ct.VELOCITY_UNIT
-                obs = observer(q, qd, quat, gyro, last_action)
-                action = policy(torch.as_tensor(obs, dtype=torch.float32))[0].numpy().astype(float)
-                action = np.clip(action, -clip, clip)
-                target = lim.clip(scale * action, req.limit_margin)
-                if delay:
-                    target, pending = pending, target
-                if not req.dry_run:
-                    if req.action == "position":
-                        bus.sync_write("goal_position", cal.counts(target))
-                    else:
-                        amps = (kp * (target - q) - kd * qd) / kt
-                        units = np.clip(np.rint(cal.sign * amps / ct.CURRENT_UNIT), -robot.servo.current_limit,
-                                        robot.servo.current_limit)
-                        bus.sync_write("goal_current", units)
-                last_action = action
-                done = time.monotonic()
-                report.latency_ms.append((done - start) * 1e3)
-                report.cycles += 1
-                overrun = done - start > period
-                bad = bad + 1 if overrun else 0
-                if overrun:
-                    report.held += 1
-                    log.warning("cycle overran its %.0f ms period (%.1f ms)", period * 1e3, (done - start) * 1e3)
-                    if bad >= req.hold_cycles:
-                        raise WatchdogError(f"{bad} cycles in a row overran the {period * 1e3:.0f} ms period: torque off")
-                next_t += period
-                if next_t < time.monotonic() - period:  # far behind: start the schedule again from now
-                    next_t = time.monotonic()
-                _sleep_until(next_t)
-            report.seconds = time.monotonic() - t0
+            loop.start()
+            loop.cycles(stop)
         finally:
-            if report.cycles and not report.seconds:
-                report.seconds = time.monotonic() - t0
-            if torque:
-                report.unconfirmed = bus.torque_off()
-                if clock.at is not None:
-                    report.torque_off_ms = (bus.torque_off_sent - clock.at) * 1e3
-                n = len(req.ids) - len(report.unconfirmed)
-                echo(f"torque off: {n} of {len(req.ids)} servos confirmed"
-                     + (f" ({report.torque_off_ms:.1f} ms after the signal)" if report.torque_off_ms is not None else "")
-                     + (f"; not confirmed: {report.unconfirmed}" if report.unconfirmed else ""))
-            if imu is not None:
-                imu.close()
-            bus.close()
-    return report
+            loop.shutdown(clock)
+    return loop.report
