@@ -24,16 +24,15 @@ Informational: constraints (ball constraints in the plant, 2 per loop), actuator
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from linkforge.check.design_io import load_design
-from linkforge.check.mujoco import CLOSURE_BOUND, DRIFT_BOUND, FOOT_BOUND, PASSIVE_TIME, expected_foot
+from linkforge.check.procedure import CLOSURE_BOUND, check_loop
 from linkforge.check.registry import CheckError, register_checker, row
-from linkforge.check.trajectory import DURATION, motor_trajectory
+from linkforge.check.trajectory import DURATION
 from linkforge.errors import require
 from linkforge.export.mjcf import TIMESTEP
 from linkforge.export.urdf import DRAKE_NS, find_urdf
@@ -45,7 +44,6 @@ log = logging.getLogger(__name__)
 INSTALL = "pip install 'linkforge[drake]'  (or: pip install drake)"
 SIM = "drake"
 DT = TIMESTEP  # s, the MJCF's step (legged_gym's dt)
-SETTLE = 2.0  # s, hold_creep measures from here
 
 
 def _pydrake():
@@ -171,24 +169,74 @@ class _Session:
         return len(cols), len(cols) - rank
 
 
-def _legs(design):
-    limb = CoaxialLimb(design.limb)
-    hips = hip_points(design)
-    return limb, {leg: (hips[leg], leg in ("FR", "RR")) for leg in LEGS}
+class DrakeLoop:
+    """The tree URDF in Drake, base welded, as the closed-loop check procedure drives it (a LoopSim): each reset
+    is a fresh plant and simulator; a step is named by the time it ends at."""
 
+    name = SIM
+    dt = DT
+    count_from = 1
+    closure_bound = CLOSURE_BOUND
+    drive_note = f"{DURATION:g} s driven at dt {DT:g} s (SAP), 2 ball constraints per loop"
+    dof_note = "{joints} joint dofs less the rank of the ball constraints' Jacobian"
+    passive_note = "base welded, gravity off, PD controllers disarmed"
+    sag_from_start = False
+    sag_digits = 2
 
-def _trajectories(s: _Session, limb: CoaxialLimb, t: np.ndarray) -> dict:
-    """The check trajectory per leg over Drake's joint limits (as the MuJoCo checker's _ranges)."""
-    from linkforge.model.open_chain import chain_to_motor
+    def __init__(self, urdf: Path, side: dict, design):
+        self.urdf, self.side = urdf, side
+        self.balls = read_balls(urdf)
+        hips = hip_points(design)
+        self.legs = {leg: (hips[leg], leg in ("FR", "RR")) for leg in LEGS}
+        self.s, self.k = None, 0
 
-    out = {}
-    for leg in LEGS:
-        lo, hi = s.limits(f"{leg}_j2")
-        ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo], [0.0, 0.0, hi]]))
-        dd = ends[:, 2] - ends[:, 1]
-        out[leg] = motor_trajectory(t, s.limits(f"{leg}_hip"), s.limits(f"{leg}_motor_a"),
-                                    s.limits(f"{leg}_motor_b"), (float(dd.min()), float(dd.max())))
-    return out
+    def reset(self, passive: bool = False) -> None:
+        # passive: gravity off, PD controllers disarmed (no desired state); else motors holding home
+        self.s, self.k = _Session(self.urdf, self.balls, gravity=not passive), 0
+        if not passive:
+            self.s.drive({})
+
+    def limits(self, joint: str) -> tuple[float, float]:
+        return self.s.limits(joint)
+
+    def motors(self, leg: str) -> tuple[str, str, str]:
+        return f"{leg}_hip", f"{leg}_motor_a", f"{leg}_motor_b"
+
+    def input_limits(self, leg: str) -> tuple[float, float]:
+        return self.s.limits(f"{leg}_j2")
+
+    def drive(self, targets: dict) -> None:
+        self.s.drive({j: v for leg, q in targets.items() for j, v in zip(self.motors(leg), q, strict=True)})
+
+    def step(self) -> None:
+        self.k += 1
+        self.s.step_to(self.k * DT)
+
+    def motor_angles(self, leg: str) -> np.ndarray:
+        return self.s.q(self.motors(leg))
+
+    def foot_in_base(self, leg: str) -> np.ndarray:
+        return self.s.foot_in_base(leg)
+
+    def closure_error(self, leg: str) -> float:
+        return self.s.closure_error(leg)
+
+    def state_finite(self) -> bool:
+        return True  # the legs' own figures are checked
+
+    def leg_dof(self, leg: str) -> tuple[int, int]:
+        return self.s.leg_dof(leg)
+
+    def robot_rows(self, model: str, wall: float) -> list:
+        plant, side = self.s.plant, self.side
+        return [
+            row(SIM, model, "robot", "constraints", int(plant.num_constraints()), 2 * len(side["closures"]), "", "==",
+                note=f"ball constraints parsed from {self.urdf.name} ({len(self.balls)} in the file)"),
+            row(SIM, model, "robot", "actuators", int(plant.num_actuators()), len(side["actuators"]), "", "==",
+                note=f"from <transmission>s, PD-controlled: {sum(a.has_controller() for a in self.s.actuators)}"),
+            row(SIM, model, "robot", "nv", int(plant.num_velocities()), None, "",
+                note=f"tree dofs with the base welded; trajectory stepped in {wall:.1f} s"),
+        ]
 
 
 def check_closed(build_dir: Path) -> list:
@@ -199,85 +247,7 @@ def check_closed(build_dir: Path) -> list:
         return []
     urdf, side = find_urdf(urdf_dir)
     design = load_design(build_dir)
-    limb, legs = _legs(design)
-    balls = read_balls(urdf)
-    per_leg = 4 if design.limb.wheel else 3
-    rows = []
-    # --- driven trajectory ----------------------------------------------------------------------
-    s = _Session(urdf, balls)
-    n = int(round(DURATION / DT))
-    t = np.arange(1, n + 1) * DT
-    traj = _trajectories(s, limb, t)
-    motors = {leg: (f"{leg}_hip", f"{leg}_motor_a", f"{leg}_motor_b") for leg in LEGS}
-    closure = dict.fromkeys(LEGS, 0.0)
-    qlog = {leg: np.zeros((n, 3)) for leg in LEGS}
-    flog = {leg: np.zeros((n, 3)) for leg in LEGS}
-    t0 = time.perf_counter()
-    for k in range(n):
-        s.drive({j: v for leg in LEGS for j, v in zip(motors[leg], traj[leg][k], strict=True)})
-        s.step_to(t[k])
-        for leg in LEGS:
-            closure[leg] = max(closure[leg], s.closure_error(leg))
-            qlog[leg][k] = s.q(motors[leg])
-            flog[leg][k] = s.foot_in_base(leg)
-    wall = time.perf_counter() - t0
-    for leg in LEGS:
-        ok = bool(np.all(np.isfinite(flog[leg])) and np.all(np.isfinite(qlog[leg])))
-        exp = expected_foot(limb, legs[leg][0], legs[leg][1], qlog[leg])
-        foot = float(np.max(np.linalg.norm(flog[leg] - exp, axis=-1))) if ok else float("nan")
-        span = np.ptp(qlog[leg], axis=0)
-        rows.append(row(SIM, "closed", leg, "closure_error", closure[leg] if ok else float("nan"), CLOSURE_BOUND, "m",
-                        note=f"{DURATION:g} s driven at dt {DT:g} s (SAP), 2 ball constraints per loop"))
-        rows.append(row(SIM, "closed", leg, "foot_error", foot, FOOT_BOUND, "m",
-                        note="swept (hip, A, B) = (" + ", ".join(f"{np.degrees(v):.0f}" for v in span) + ") deg"))
-    # --- degrees of freedom at home -------------------------------------------------------------
-    home = _Session(urdf, balls)
-    for leg in LEGS:
-        joints, dof = home.leg_dof(leg)
-        rows.append(row(SIM, "closed", leg, "dof", dof, per_leg, "", "==",
-                        note=f"{joints} joint dofs less the rank of the ball constraints' Jacobian"))
-    plant = home.plant
-    rows.append(row(SIM, "closed", "robot", "constraints", int(plant.num_constraints()), 2 * len(side["closures"]), "",
-                    "==", note=f"ball constraints parsed from {urdf.name} ({len(balls)} in the file)"))
-    rows.append(row(SIM, "closed", "robot", "actuators", int(plant.num_actuators()), len(side["actuators"]), "", "==",
-                    note="from <transmission>s, PD-controlled: "
-                         f"{sum(a.has_controller() for a in home.actuators)}"))
-    rows.append(row(SIM, "closed", "robot", "nv", int(plant.num_velocities()), None, "",
-                    note=f"tree dofs with the base welded; trajectory stepped in {wall:.1f} s"))
-    rows += _passive(urdf, balls, limb, legs)
-    return rows
-
-
-def _passive(urdf: Path, balls, limb, legs) -> list:
-    n = int(round(PASSIVE_TIME / DT))
-    # gravity off, PD controllers disarmed (no desired state): the mechanism must stay where it is
-    s = _Session(urdf, balls, gravity=False)
-    f0 = {leg: s.foot_in_base(leg) for leg in LEGS}
-    drift = dict.fromkeys(LEGS, 0.0)
-    for k in range(1, n + 1):
-        s.step_to(k * DT)
-        for leg in LEGS:
-            drift[leg] = max(drift[leg], float(np.linalg.norm(s.foot_in_base(leg) - f0[leg])))
-    # gravity on, motors holding home: after settling the foot must not creep
-    s = _Session(urdf, balls)
-    s.drive({})
-    f2 = {}
-    settle = int(round(SETTLE / DT))
-    for k in range(1, n + 1):
-        s.step_to(k * DT)
-        if k == settle:
-            f2 = {leg: s.foot_in_base(leg) for leg in LEGS}
-    rows = []
-    for leg in LEGS:
-        f = s.foot_in_base(leg)
-        creep = float(np.linalg.norm(f - f2[leg])) if np.all(np.isfinite(f)) else float("nan")
-        sag = float(np.linalg.norm(f - expected_foot(limb, legs[leg][0], legs[leg][1], np.zeros(3))))
-        rows.append(row(SIM, "closed", leg, "passive_drift", drift[leg], DRIFT_BOUND, "m",
-                        note=f"{PASSIVE_TIME:g} s, base welded, gravity off, PD controllers disarmed"))
-        rows.append(row(SIM, "closed", leg, "hold_creep", creep, DRIFT_BOUND, "m",
-                        note=f"{SETTLE:g}-{PASSIVE_TIME:g} s holding home under gravity; sag from home "
-                             f"{sag * 1e3:.2f} mm"))
-    return rows
+    return check_loop(DrakeLoop(urdf, side, design), CoaxialLimb(design.limb), 4 if design.limb.wheel else 3)
 
 
 @register_checker("drake", "Drake: tree URDF, loops closed by its drake:ball_constraints, driven along the check "

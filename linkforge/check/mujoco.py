@@ -22,17 +22,12 @@ from pathlib import Path
 import numpy as np
 
 from linkforge.check.design_io import load_design
+from linkforge.check.procedure import CLOSURE_BOUND, OPEN_CHAIN_BOUND, check_loop, expected_foot, passive_rows
 from linkforge.check.registry import CheckError, register_checker, register_viewer, row
 from linkforge.check.trajectory import DURATION, motor_trajectory
 from linkforge.errors import LinkforgeError, require
-from linkforge.kinematics.limb import MIRROR, CoaxialLimb
+from linkforge.kinematics.limb import CoaxialLimb
 from linkforge.model.robot import LEGS, hip_points
-
-CLOSURE_BOUND = 1e-4  # m
-FOOT_BOUND = 1e-3  # m
-OPEN_CHAIN_BOUND = 1e-6  # m
-DRIFT_BOUND = 1e-3  # m
-PASSIVE_TIME = 10.0  # s
 
 
 def _mj():
@@ -105,133 +100,96 @@ class _Probe:
         return e
 
 
-def expected_foot(limb, hip_point, mirrored, q):
-    f = limb.fk(q)
-    return hip_point + (f @ MIRROR if mirrored else f)
-
-
-def _ranges(m, probe, limb, leg):
-    """Motor ranges from the MJCF and the loop input range from j2's range (in d = qB - qA)."""
-    from linkforge.model.open_chain import chain_to_motor
-
-    r = {n: tuple(m.jnt_range[probe.jid(f"{leg}_{n}")]) for n in ("hip", "motor_a", "motor_b", "j2")}
-    ends = chain_to_motor(limb, np.array([[0.0, 0.0, r["j2"][0]], [0.0, 0.0, r["j2"][1]]]))
-    dd = ends[:, 2] - ends[:, 1]
-    return r["hip"], r["motor_a"], r["motor_b"], (float(dd.min()), float(dd.max()))
-
-
 def _leg_joints(mujoco, m, leg) -> list[int]:
     return [j for j in range(m.njnt) if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or "").startswith(f"{leg}_")]
 
 
-def _leg_dof(mujoco, m, d, probe, leg) -> int:
-    """Hinge dofs of one leg minus the rank of its closure rows at the current state."""
-    dofs = [m.jnt_dofadr[j] for j in _leg_joints(mujoco, m, leg)]
-    eq = set(probe.eq.get(leg, []))
-    rows = [i for i in range(d.nefc) if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY and d.efc_id[i] in eq]
-    if not rows:
-        return len(dofs)
-    J = np.asarray(d.efc_J).reshape(d.nefc, m.nv)  # dense: load_fixed sets mjJAC_DENSE
-    sub = J[np.ix_(rows, dofs)]
-    s = np.linalg.svd(sub, compute_uv=False)
-    rank = int(np.sum(s > 1e-6 * max(1.0, s.max())))
-    return len(dofs) - rank
+class MujocoLoop:
+    """The MJCF at `path` in MuJoCo, body fixed, as the closed-loop check procedure drives it (a LoopSim)."""
+
+    name = "mujoco"
+    count_from = 0
+    closure_bound = CLOSURE_BOUND
+    dof_note = "{joints} hinges less the rank of the closure rows"
+    passive_note = "body fixed, gravity and actuation off"
+    sag_from_start = False
+    sag_digits = 2
+
+    def __init__(self, path: Path, design):
+        self.mujoco = mujoco = _mj()
+        self.m, self.d = load_fixed(path)
+        m = self.m
+        self.probe = _Probe(m, LEGS)
+        self.dt = m.opt.timestep
+        self.drive_note = f"{DURATION:g} s driven at dt {self.dt:g} s"
+        hips = hip_points(design)
+        self.legs = {leg: (hips[leg], leg in ("FR", "RR")) for leg in LEGS}
+        self.gravity, self.flags = m.opt.gravity.copy(), m.opt.disableflags
+        self._act = {leg: [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, j) for j in self.motors(leg)]
+                     for leg in LEGS}
+        self._qadr = {}
+
+    def reset(self, passive: bool = False) -> None:
+        mujoco, m = self.mujoco, self.m
+        m.opt.gravity[:] = 0.0 if passive else self.gravity
+        m.opt.disableflags = (self.flags | mujoco.mjtDisableBit.mjDSBL_ACTUATION) if passive else self.flags
+        mujoco.mj_resetData(m, self.d)
+        mujoco.mj_forward(m, self.d)
+
+    def limits(self, joint: str) -> tuple[float, float]:
+        return tuple(self.m.jnt_range[self.probe.jid(joint)])
+
+    def motors(self, leg: str) -> tuple[str, str, str]:
+        return f"{leg}_hip", f"{leg}_motor_a", f"{leg}_motor_b"
+
+    def input_limits(self, leg: str) -> tuple[float, float]:
+        return self.limits(f"{leg}_j2")
+
+    def drive(self, targets: dict) -> None:
+        for leg, q in targets.items():
+            self.d.ctrl[self._act[leg]] = q
+
+    def step(self) -> None:
+        self.mujoco.mj_step(self.m, self.d)
+        self.mujoco.mj_kinematics(self.m, self.d)  # site positions of the new state (mj_step leaves the old ones)
+
+    def motor_angles(self, leg: str) -> np.ndarray:
+        if leg not in self._qadr:
+            self._qadr[leg] = self.probe.qadr(self.motors(leg))
+        return self.d.qpos[self._qadr[leg]]
+
+    def foot_in_base(self, leg: str) -> np.ndarray:
+        return self.probe.foot_in_base(self.d, leg)
+
+    def closure_error(self, leg: str) -> float:
+        return self.probe.closure_error(self.d, leg)
+
+    def state_finite(self) -> bool:
+        return bool(np.all(np.isfinite(self.d.qpos)))
+
+    def leg_dof(self, leg: str) -> tuple[int, int]:
+        """The leg's hinge dofs, and those less the rank of its closure rows at the current state."""
+        mujoco, m, d = self.mujoco, self.m, self.d
+        dofs = [m.jnt_dofadr[j] for j in _leg_joints(mujoco, m, leg)]
+        eq = set(self.probe.eq.get(leg, []))
+        rows = [i for i in range(d.nefc) if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY and d.efc_id[i] in eq]
+        if not rows:
+            return len(dofs), len(dofs)
+        J = np.asarray(d.efc_J).reshape(d.nefc, m.nv)  # dense: load_fixed sets mjJAC_DENSE
+        s = np.linalg.svd(J[np.ix_(rows, dofs)], compute_uv=False)
+        return len(dofs), len(dofs) - int(np.sum(s > 1e-6 * max(1.0, s.max())))
+
+    def robot_rows(self, model: str, wall: float) -> list:
+        return [row("mujoco", model, "robot", "nv", int(self.m.nv), None, "", note="tree dofs with the body fixed")]
 
 
 def check_closed(build_dir: Path) -> list:
-    mujoco = _mj()
+    _mj()
     path = Path(build_dir) / "mjcf" / "robot.xml"
     if not path.is_file():
         return []
     design, limb = _design(build_dir)
-    hips = hip_points(design)
-    m, d = load_fixed(path)
-    probe = _Probe(m, LEGS)
-    wheel = design.limb.wheel
-    rows = []
-    # --- driven trajectory --------------------------------------------------------------------
-    mujoco.mj_resetData(m, d)
-    mujoco.mj_forward(m, d)
-    n = int(round(DURATION / m.opt.timestep))
-    t = np.arange(n) * m.opt.timestep
-    trajs, qadr, act = {}, {}, {}
-    for leg in LEGS:
-        trajs[leg] = motor_trajectory(t, *_ranges(m, probe, limb, leg))
-        qadr[leg] = probe.qadr([f"{leg}_hip", f"{leg}_motor_a", f"{leg}_motor_b"])
-        act[leg] = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{leg}_{k}") for k in ("hip", "motor_a", "motor_b")]
-    closure = dict.fromkeys(LEGS, 0.0)
-    foot = dict.fromkeys(LEGS, 0.0)
-    qlog = {leg: np.zeros((n, 3)) for leg in LEGS}
-    flog = {leg: np.zeros((n, 3)) for leg in LEGS}
-    for k in range(n):
-        for leg in LEGS:
-            d.ctrl[act[leg]] = trajs[leg][k]
-        mujoco.mj_step(m, d)
-        mujoco.mj_kinematics(m, d)  # site positions of the new state (mj_step leaves the old ones)
-        for leg in LEGS:
-            closure[leg] = max(closure[leg], probe.closure_error(d, leg))
-            qlog[leg][k] = d.qpos[qadr[leg]]
-            flog[leg][k] = probe.foot_in_base(d, leg)
-    finite = bool(np.all(np.isfinite(d.qpos)))
-    for leg in LEGS:
-        exp = expected_foot(limb, hips[leg], leg in ("FR", "RR"), qlog[leg])
-        foot[leg] = float(np.max(np.linalg.norm(flog[leg] - exp, axis=-1))) if finite else float("nan")
-        span = np.ptp(qlog[leg], axis=0)
-        rows.append(row("mujoco", "closed", leg, "closure_error", closure[leg] if finite else float("nan"),
-                        CLOSURE_BOUND, "m", note=f"{DURATION:g} s driven at dt {m.opt.timestep:g} s"))
-        rows.append(row("mujoco", "closed", leg, "foot_error", foot[leg], FOOT_BOUND, "m",
-                        note="swept (hip, A, B) = (" + ", ".join(f"{np.degrees(v):.0f}" for v in span) + ") deg"))
-    # --- degrees of freedom ----------------------------------------------------------------------
-    mujoco.mj_resetData(m, d)
-    mujoco.mj_forward(m, d)
-    per_leg = 4 if wheel else 3
-    for leg in LEGS:
-        rows.append(row("mujoco", "closed", leg, "dof", _leg_dof(mujoco, m, d, probe, leg), per_leg, "", "==",
-                        note=f"{len(_leg_joints(mujoco, m, leg))} hinges less the rank of the closure rows"))
-    rows.append(row("mujoco", "closed", "robot", "nv", int(m.nv), None, "", note="tree dofs with the body fixed"))
-    rows += _passive("closed", m, d, probe, design, limb)
-    return rows
-
-
-def _passive(variant, m, d, probe, design, limb) -> list:
-    mujoco = _mj()
-    rows = []
-    n = int(round(PASSIVE_TIME / m.opt.timestep))
-    # gravity and actuation off: the mechanism must stay where it is
-    gravity = m.opt.gravity.copy()
-    flags = m.opt.disableflags
-    m.opt.gravity[:] = 0.0
-    m.opt.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_ACTUATION
-    mujoco.mj_resetData(m, d)
-    mujoco.mj_forward(m, d)
-    f0 = {leg: probe.foot_in_base(d, leg) for leg in LEGS}
-    drift = dict.fromkeys(LEGS, 0.0)
-    for _ in range(n):
-        mujoco.mj_step(m, d)
-        mujoco.mj_kinematics(m, d)
-        for leg in LEGS:
-            drift[leg] = max(drift[leg], float(np.linalg.norm(probe.foot_in_base(d, leg) - f0[leg])))
-    m.opt.gravity[:] = gravity
-    m.opt.disableflags = flags
-    # gravity on, motors holding home: after settling the foot must not creep
-    mujoco.mj_resetData(m, d)
-    mujoco.mj_forward(m, d)
-    f2, sag = {}, {}
-    for k in range(n):
-        mujoco.mj_step(m, d)
-        mujoco.mj_kinematics(m, d)
-        if k == int(round(2.0 / m.opt.timestep)):
-            f2 = {leg: probe.foot_in_base(d, leg) for leg in LEGS}
-    hips = hip_points(design)
-    for leg in LEGS:
-        f = probe.foot_in_base(d, leg)
-        creep = float(np.linalg.norm(f - f2[leg])) if np.all(np.isfinite(f)) else float("nan")
-        sag[leg] = float(np.linalg.norm(f - expected_foot(limb, hips[leg], leg in ("FR", "RR"), np.zeros(3))))
-        rows.append(row("mujoco", variant, leg, "passive_drift", drift[leg], DRIFT_BOUND, "m",
-                        note=f"{PASSIVE_TIME:g} s, body fixed, gravity and actuation off"))
-        rows.append(row("mujoco", variant, leg, "hold_creep", creep, DRIFT_BOUND, "m",
-                        note=f"2-{PASSIVE_TIME:g} s holding home under gravity; sag from home {sag[leg] * 1e3:.2f} mm"))
-    return rows
+    return check_loop(MujocoLoop(path, design), limb, 4 if design.limb.wheel else 3)
 
 
 def chain_from_mapping(doc: dict, q: np.ndarray) -> np.ndarray:
@@ -252,10 +210,8 @@ def check_open_chain(build_dir: Path) -> list:
         return []
     doc = json.loads((base / "mapping.json").read_text())
     design, limb = _design(build_dir)
-    hips = hip_points(design)
-    m, d = load_fixed(path)
-    probe = _Probe(m, LEGS)
-    rows = []
+    sim = MujocoLoop(path, design)
+    m, d, probe = sim.m, sim.d, sim.probe
     # motor angles: the closed-model check trajectory, sampled every 10 ms
     t = np.arange(0.0, DURATION, 0.01)
     err = dict.fromkeys(LEGS, 0.0)
@@ -272,17 +228,16 @@ def check_open_chain(build_dir: Path) -> list:
         for leg in LEGS:
             d.qpos[adr[leg]] = chain_from_mapping(doc, qs[leg][k])
         mujoco.mj_kinematics(m, d)
-        for leg in LEGS:
-            e = probe.foot_in_base(d, leg) - expected_foot(limb, hips[leg], leg in ("FR", "RR"), qs[leg][k])
+        for leg, (hip, mirrored) in sim.legs.items():
+            e = probe.foot_in_base(d, leg) - expected_foot(limb, hip, mirrored, qs[leg][k])
             err[leg] = max(err[leg], float(np.linalg.norm(e)))
     per_leg = 4 if design.limb.wheel else 3
+    rows = []
     for leg in LEGS:
         rows.append(row("mujoco", "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",
                         note="motor angles through mapping.json, against the closed loop's foot"))
         rows.append(row("mujoco", "open-chain", leg, "dof", len(_leg_joints(mujoco, m, leg)), per_leg, "", "=="))
-    rows.append(row("mujoco", "open-chain", "robot", "nv", int(m.nv), None, "", note="tree dofs with the body fixed"))
-    rows += _passive("open-chain", m, d, probe, design, limb)
-    return rows
+    return rows + sim.robot_rows("open-chain", 0.0) + passive_rows(sim, limb, "open-chain")
 
 
 @register_checker("mujoco", "MuJoCo: closed-loop MJCF driven along the check trajectory, passive drift")

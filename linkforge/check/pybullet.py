@@ -26,20 +26,18 @@ from pathlib import Path
 import numpy as np
 
 from linkforge.check.design_io import load_design
+from linkforge.check.procedure import OPEN_CHAIN_BOUND, check_loop, expected_foot
 from linkforge.check.registry import CheckError, register_checker, register_viewer, row
 from linkforge.check.trajectory import DURATION, motor_trajectory
 from linkforge.errors import require
 from linkforge.export.pybullet import CLOSURE_SPAN, INSTALL, Loaded, link_pose, load_robot
 from linkforge.export.urdf import rpy_matrix
 from linkforge.inputs import native_output_to_log
-from linkforge.kinematics.limb import MIRROR, CoaxialLimb
+from linkforge.kinematics.limb import CoaxialLimb
 
 log = logging.getLogger(__name__)
 
-CLOSURE_BOUND = 1e-3  # m: the loop closes to a millimetre
-FOOT_BOUND = 1e-3  # m
-DRIFT_BOUND = 1e-3  # m
-PASSIVE_TIME = 10.0  # s
+CLOSURE_BOUND = 1e-3  # m: the loop closes to a millimetre (point constraints, solved iteratively)
 DT = 1.0 / 240.0  # s, PyBullet's default step
 SOLVER_ITERATIONS = 300  # Bullet's default 50 leaves the loop 1e-4 m open on the spherical limb
 POSITION_GAIN = 0.3  # PyBullet POSITION_CONTROL gains (dimensionless, per step)
@@ -158,11 +156,6 @@ class _Robot:
         return np.array([s[0] for s in st])
 
 
-def _expected_foot(limb: CoaxialLimb, leg: dict, q: np.ndarray) -> np.ndarray:
-    f = limb.fk(q)
-    return np.asarray(leg["hip_point"]) + (f @ MIRROR if leg["mirrored"] else f)
-
-
 def _connect(gui: bool = False) -> int:
     p = _pb()
     with native_output_to_log("pybullet"):
@@ -191,18 +184,68 @@ def _fixed_session(build_dir: Path, urdf_dir: Path):
         p.disconnect(physicsClientId=client)
 
 
-def _trajectories(rb: _Robot, limb: CoaxialLimb, t: np.ndarray) -> dict:
-    from linkforge.model.open_chain import chain_to_motor
+class PybulletLoop:
+    """The URDF with its sidecar's closures in PyBullet, body fixed, as the closed-loop check procedure drives it
+    (a LoopSim): each reset loads the robot afresh into the client."""
 
-    out = {}
-    for leg, lg in rb.legs.items():
-        hip, ma, mb = lg["motor_joints"]
+    name = SIM
+    dt = DT
+    count_from = 0
+    closure_bound = CLOSURE_BOUND
+    drive_note = f"{DURATION:g} s driven at dt {DT:.4g} s, 2 point constraints per loop"
+    dof_note = "{joints} movable joints, closure constraints removed their rank"
+    passive_note = "body fixed, gravity off, motors free"
+    sag_from_start = True
+    sag_digits = 3
+
+    def __init__(self, p, client: int, urdf_dir: Path, rb: _Robot):
+        self.p, self.client, self.urdf_dir = p, client, urdf_dir
+        self._robot(rb)
+
+    def _robot(self, rb: _Robot) -> None:
+        self.rb = rb
+        self.legs = {leg: (np.asarray(lg["hip_point"]), lg["mirrored"]) for leg, lg in rb.legs.items()}
+
+    def reset(self, passive: bool = False) -> None:
+        _setup(self.p, self.client, gravity=not passive)
+        self._robot(_Robot(self.p, _load(self.urdf_dir, self.client, fixed_base=True)))
+        if not passive:  # passive: the motors free
+            self.rb.drive({j: 0.0 for lg in self.rb.legs.values() for j in lg["motor_joints"]})
+
+    def limits(self, joint: str) -> tuple[float, float]:
+        return self.rb.limits(joint)
+
+    def motors(self, leg: str) -> tuple[str, str, str]:
+        return tuple(self.rb.legs[leg]["motor_joints"])
+
+    def input_limits(self, leg: str) -> tuple[float, float]:
         j2 = f"{leg}_j2"
-        lo2, hi2 = rb.limits(j2) if j2 in rb.lo.joints else (-0.5, 0.5)
-        ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo2], [0.0, 0.0, hi2]]))
-        dd = ends[:, 2] - ends[:, 1]
-        out[leg] = motor_trajectory(t, rb.limits(hip), rb.limits(ma), rb.limits(mb), (float(dd.min()), float(dd.max())))
-    return out
+        return self.rb.limits(j2) if j2 in self.rb.lo.joints else (-0.5, 0.5)
+
+    def drive(self, targets: dict) -> None:
+        self.rb.drive({j: v for leg, q in targets.items() for j, v in zip(self.motors(leg), q, strict=True)})
+
+    def step(self) -> None:
+        self.p.stepSimulation(physicsClientId=self.client)
+
+    def motor_angles(self, leg: str) -> np.ndarray:
+        return self.rb.q(self.motors(leg))
+
+    def foot_in_base(self, leg: str) -> np.ndarray:
+        return self.rb.foot_in_base(leg)
+
+    def closure_error(self, leg: str) -> float:
+        return self.rb.closure_error(leg)
+
+    def state_finite(self) -> bool:
+        return True  # the legs' own figures are checked
+
+    def leg_dof(self, leg: str) -> tuple[int, int]:
+        return self.rb.leg_dof(leg)
+
+    def robot_rows(self, model: str, wall: float) -> list:
+        return [row(SIM, model, "robot", "constraints", len(self.rb.lo.constraints), None, "",
+                    note=f"JOINT_POINT2POINT; trajectory stepped in {wall:.1f} s")]
 
 
 def check_closed(build_dir: Path) -> list:
@@ -211,83 +254,10 @@ def check_closed(build_dir: Path) -> list:
     urdf_dir = Path(build_dir) / "urdf"
     if not any(urdf_dir.glob("*.closures.json")):
         return []
-    rows = []
     with _fixed_session(build_dir, urdf_dir) as (client, rb, limb, per_leg):
-        # --- driven trajectory ----------------------------------------------------------------
         if not rb.legs:
             raise CheckError(f"{urdf_dir} sidecar lists no legs: rebuild with this linkforge version")
-        n = int(round(DURATION / DT))
-        t = np.arange(n) * DT
-        traj = _trajectories(rb, limb, t)
-        closure = dict.fromkeys(rb.legs, 0.0)
-        qlog = {leg: np.zeros((n, 3)) for leg in rb.legs}
-        flog = {leg: np.zeros((n, 3)) for leg in rb.legs}
-        t0 = time.perf_counter()
-        for k in range(n):
-            targets = {}
-            for leg, lg in rb.legs.items():
-                targets.update(zip(lg["motor_joints"], traj[leg][k], strict=True))
-            rb.drive(targets)
-            p.stepSimulation(physicsClientId=client)
-            for leg, lg in rb.legs.items():
-                closure[leg] = max(closure[leg], rb.closure_error(leg))
-                qlog[leg][k] = rb.q(lg["motor_joints"])
-                flog[leg][k] = rb.foot_in_base(leg)
-        wall = time.perf_counter() - t0
-        for leg, lg in rb.legs.items():
-            ok = bool(np.all(np.isfinite(flog[leg])))
-            exp = _expected_foot(limb, lg, qlog[leg])
-            foot = float(np.max(np.linalg.norm(flog[leg] - exp, axis=-1))) if ok else float("nan")
-            span = np.ptp(qlog[leg], axis=0)
-            rows.append(row(SIM, "closed", leg, "closure_error", closure[leg] if ok else float("nan"), CLOSURE_BOUND,
-                            "m", note=f"{DURATION:g} s driven at dt {DT:.4g} s, 2 point constraints per loop"))
-            rows.append(row(SIM, "closed", leg, "foot_error", foot, FOOT_BOUND, "m",
-                            note="swept (hip, A, B) = (" + ", ".join(f"{np.degrees(v):.0f}" for v in span) + ") deg"))
-        # --- degrees of freedom at home ---------------------------------------------------------
-        _setup(p, client)
-        rb = _Robot(p, _load(urdf_dir, client, fixed_base=True))
-        for leg in rb.legs:
-            joints, dof = rb.leg_dof(leg)
-            rows.append(row(SIM, "closed", leg, "dof", dof, per_leg, "", "==",
-                            note=f"{joints} movable joints, closure constraints removed their rank"))
-        rows.append(row(SIM, "closed", "robot", "constraints", len(rb.lo.constraints), None, "",
-                        note=f"JOINT_POINT2POINT; trajectory stepped in {wall:.1f} s"))
-        rows += _passive(p, client, urdf_dir, rb.legs)
-    return rows
-
-
-def _passive(p, client: int, urdf_dir: Path, legs) -> list:
-    n = int(round(PASSIVE_TIME / DT))
-    # gravity off, motors free: the mechanism must stay where it is
-    _setup(p, client, gravity=False)
-    rb = _Robot(p, _load(urdf_dir, client, fixed_base=True))
-    f0 = {leg: rb.foot_in_base(leg) for leg in legs}
-    drift = dict.fromkeys(legs, 0.0)
-    for _ in range(n):
-        p.stepSimulation(physicsClientId=client)
-        for leg in legs:
-            drift[leg] = max(drift[leg], float(np.linalg.norm(rb.foot_in_base(leg) - f0[leg])))
-    # gravity on, motors holding home: after settling the foot must not creep
-    _setup(p, client, gravity=True)
-    rb = _Robot(p, _load(urdf_dir, client, fixed_base=True))
-    rb.drive({j: 0.0 for lg in rb.legs.values() for j in lg["motor_joints"]})
-    settle = int(round(2.0 / DT))
-    f2 = {}
-    home = {leg: rb.foot_in_base(leg) for leg in legs}
-    for k in range(n):
-        p.stepSimulation(physicsClientId=client)
-        if k == settle:
-            f2 = {leg: rb.foot_in_base(leg) for leg in legs}
-    rows = []
-    for leg in legs:
-        f = rb.foot_in_base(leg)
-        creep = float(np.linalg.norm(f - f2[leg])) if np.all(np.isfinite(f)) else float("nan")
-        sag = float(np.linalg.norm(f - home[leg]))
-        rows.append(row(SIM, "closed", leg, "passive_drift", drift[leg], DRIFT_BOUND, "m",
-                        note=f"{PASSIVE_TIME:g} s, body fixed, gravity off, motors free"))
-        rows.append(row(SIM, "closed", leg, "hold_creep", creep, DRIFT_BOUND, "m",
-                        note=f"2-{PASSIVE_TIME:g} s holding home under gravity; sag from home {sag * 1e3:.3f} mm"))
-    return rows
+        return check_loop(PybulletLoop(p, client, urdf_dir, rb), limb, per_leg)
 
 
 def check_open_chain(build_dir: Path) -> list:
@@ -296,7 +266,7 @@ def check_open_chain(build_dir: Path) -> list:
     (< 1e-6 m); 3 movable joints per leg (4 with a wheel). [] when the build has no open-chain URDF."""
     import json
 
-    from linkforge.check.mujoco import OPEN_CHAIN_BOUND, chain_from_mapping
+    from linkforge.check.mujoco import chain_from_mapping
     from linkforge.model.open_chain import chain_to_motor
 
     p = _pb()
@@ -322,7 +292,7 @@ def check_open_chain(build_dir: Path) -> list:
                 for name, v in zip(lg["motor_joints"], chain[leg][k], strict=True):
                     p.resetJointState(rb.lo.body, rb.lo.joints[name], float(v), 0.0, physicsClientId=client)
             for leg, lg in rb.legs.items():
-                e = rb.foot_in_base(leg) - _expected_foot(limb, lg, qs[leg][k])
+                e = rb.foot_in_base(leg) - expected_foot(limb, lg["hip_point"], lg["mirrored"], qs[leg][k])
                 err[leg] = max(err[leg], float(np.linalg.norm(e)))
         for leg in rb.legs:
             rows.append(row(SIM, "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",

@@ -23,7 +23,7 @@ from linkforge.errors import LinkforgeError, MissingDependencyError
 
 log = logging.getLogger(__name__)
 
-_NOT_CHECKERS = {"registry", "commands", "report", "trajectory", "design_io"}
+_NOT_CHECKERS = {"registry", "commands", "report", "trajectory", "design_io", "procedure"}
 
 
 class CheckError(LinkforgeError):
