@@ -98,14 +98,16 @@ def register_viewer(name: str):
 
 
 def load_checkers() -> dict[str, Checker]:
-    # the modules beside this one (not through the package, which imports this module)
-    for mod in pkgutil.iter_modules([str(Path(__file__).parent)]):
-        if mod.name in _NOT_CHECKERS:
+    # the modules beside this one (not through the package, which imports this module); MuJoCo's first, the rest
+    # by name: the report lists MuJoCo's rows (those of the training simulator) before the others'
+    names = sorted((m.name for m in pkgutil.iter_modules([str(Path(__file__).parent)])), key=lambda n: (n != "mujoco", n))
+    for name in names:
+        if name in _NOT_CHECKERS:
             continue
         try:
-            importlib.import_module(f"linkforge.check.{mod.name}")
+            importlib.import_module(f"linkforge.check.{name}")
         except MissingDependencyError as exc:  # pragma: no cover - depends on the environment
-            log.warning("checker module %s unavailable: %s", mod.name, exc)
+            log.warning("checker module %s unavailable: %s", name, exc)
     return CHECKERS
 
 
