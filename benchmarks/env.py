@@ -1,4 +1,5 @@
-"""Env throughput against the raw physics limit of the same compiled model, both on WALKING (issues 5, 17).
+"""Env throughput against the raw physics limit of the same compiled model, both on WALKING: how much of the
+engine's own stepping rate the env keeps once rewards, observations and resets are added.
 
 For the closed-loop Bennett quadruped on flat and on rough terrain, with the training config (noise, domain
 randomization, sampled commands; rough: the height scan too) and the shipped Bennett policy acting (on the
@@ -10,7 +11,7 @@ first 48 observations: it is blind, the height samples come after them), prints 
   raw:  `mujoco.rollout` of the same compiled model replaying the motor inputs the env gave: every physics
         step's state and input of the same walk is recorded, then rolled out open loop from those states
         the way the env's backend calls it: one call per policy step (--chunk physics steps, the decimation)
-        for as many robots as the env has, on the same threads (benchmarks/physics.py's replay)
+        for as many robots as the env has, on the same threads (linkforge.rl.replay)
 and their ratio (target >= 95%), as medians over --repeats interleaved rounds: per wall second, and per
 CPU second of this process (all its threads; on a machine shared with other jobs the wall figures move
 from round to round, CPU time does not count the time the other jobs get). "in backend.step" is the
@@ -27,20 +28,18 @@ import json
 import os
 import platform
 import statistics
-import sys
 import time
 from pathlib import Path
 
 import mujoco
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from linkforge.rl.config import load_config
+from linkforge.rl.env import LinkforgeEnv
+from linkforge.rl.policy import load_policy
+from linkforge.rl.replay import Replay, chunks, record
 
-from physics import POLICY, Replay, Setting, chunks, record  # noqa: E402
-
-from linkforge.rl.config import load_config  # noqa: E402
-from linkforge.rl.env import LinkforgeEnv  # noqa: E402
-from linkforge.rl.policy import load_policy  # noqa: E402
+POLICY = Path(__file__).resolve().parents[1] / "examples" / "policies" / "bennett"
 
 OBS = 48  # the shipped policy's observations (the proprioceptive terms; height samples follow them)
 
@@ -110,8 +109,8 @@ def main(argv=None):
         rec = record(env, policy_48(policy), 0.0, args.record_seconds)
         chunk = args.chunk or env.nsub  # one call per policy step, as the env's backend calls mujoco.rollout
         init, ctrl, _, variant = chunks(rec, chunk)
-        replay = Replay(env.mj_model, init, ctrl, rec["dt"], Setting("today", nthread=args.threads, batch=args.envs),
-                        env.mj_model, env.models, variant)
+        replay = Replay(env.mj_model, init, ctrl, rec["dt"], env.mj_model, env.models, variant, nthread=args.threads,
+                        batch=args.envs)
         envs, raws, ratios, shares, cpu_ratios, in_backend = [], [], [], [], [], []
         for _ in range(args.repeats):
             rate, rate_cpu, share, backend_share = env_rate(env, policy, args.seconds)

@@ -1,4 +1,5 @@
-"""Physics speed against fidelity for the closed-loop Bennett quadruped (issue 17, item 1).
+"""Physics speed against fidelity for the closed-loop Bennett quadruped: which solver, contact, closure and
+timestep settings step faster while the loops stay closed and the gait stays the reference's.
 
 For each setting tried (a solver option, a contact filter, a closure form, a timestep, rollout threads or
 batch), on flat ground (a plane) and on the rough training terrain (a heightfield), one table line with
@@ -52,7 +53,6 @@ import math
 import os
 import platform
 import statistics
-import sys
 import tempfile
 import time
 import xml.etree.ElementTree as ET
@@ -62,18 +62,16 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import torch
-from mujoco import rollout
 
 from linkforge.rl.env import LinkforgeEnv, terrain_from_cfg
+from linkforge.rl.former_motor import PythonMotorEnv, python_law, torque_inputs
 from linkforge.rl.motor import MotorLaw, motor_limits
 from linkforge.rl.policy import eval_config, load_policy
+from linkforge.rl.replay import Replay, chunks, record
 from linkforge.rl.scene import LEGS, apply_sim_options, load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
-if str(Path(__file__).resolve().parent) not in sys.path:  # benchmarks/motor_fidelity.py: the former motor
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
 POLICY = ROOT / "examples" / "policies" / "bennett"
-SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
 COMMANDS = ((0.8, 0.0), (-0.8, 0.0), (0.0, 0.8), (0.0, -0.8), (0.6, 0.4), (0.6, -0.4), (0.3, 0.0), (-0.4, 0.4))
 BOUNDS = {"closure_mm": 1.0, "foot_mm": 2.0}
 REFERENCE = {"substeps": 10, "solver": "newton", "solver_iterations": 1000, "ls_iterations": 100, "tolerance": 1e-10}
@@ -287,8 +285,6 @@ def set_opt(m: mujoco.MjModel, opt: dict) -> None:
 
 def make_env(cfg: dict, terrain, xml: Path, commands=COMMANDS, opt: dict | None = None,
              motor: str = "engine") -> LinkforgeEnv:
-    from motor_fidelity import PythonMotorEnv
-
     env = (PythonMotorEnv if motor == "python" else LinkforgeEnv)(cfg, terrain=terrain, robot_xml=xml)
     for mm in env.models:  # the backend steps these very models
         set_opt(mm, opt or {})
@@ -350,8 +346,6 @@ def gait_in_air(xml: Path, cfg: dict, terrain, seconds: float = 2.0, sample_dt: 
     motors (kp, kd, stall-torque and torque-speed envelope: the scene's dcmotors, or the former law in
     Python) to a 2 Hz trot: hip +-0.1 rad, motors +-0.3 rad a quarter period apart, diagonal legs in
     phase; sampled every sample_dt."""
-    from motor_fidelity import python_law, torque_inputs
-
     s = cfg["sim"]
     dt = float(s["dt"]) / int(s["substeps"])
     _, info, spec = load_scene(xml, terrain, dt=dt, motor=MotorLaw.from_control(cfg["control"]))
@@ -391,152 +385,6 @@ def gait_in_air(xml: Path, cfg: dict, terrain, seconds: float = 2.0, sample_dt: 
 
 
 # ----------------------------------------------------------------------------- recording and replay
-def record(env: LinkforgeEnv, policy, warmup_s: float, seconds: float) -> dict:
-    """Each physics step's state row (FULLPHYSICS), motor input and applied torque while the policy walks."""
-    b = env.backend
-    states, ctrls, torques, variants = [], [], [], []
-    inner = b.step
-
-    def step(ctrl, nstep=1):
-        c = np.array(ctrl if isinstance(ctrl, np.ndarray) else ctrl.detach().cpu().numpy(), np.float64)
-        before = b._state.copy()
-        inner(ctrl, nstep)
-        for k in range(nstep):
-            states.append(before if k == 0 else b._out[:, k - 1].copy())
-            ctrls.append(c)
-            torques.append(b.step_force[:, k].copy())
-            variants.append(b._variant.copy())  # the domain-randomization model each world steps
-
-    obs = env.get_observations()
-    for _ in range(int(round(warmup_s / env.dt))):
-        obs, *_ = env.step(policy(obs))
-    b.step = step
-    done = []
-    try:
-        for _ in range(int(round(seconds / env.dt))):
-            obs, _, dones, _ = env.step(policy(obs))
-            done.append(np.repeat((dones.numpy() > 0)[:, None], env.nsub, axis=1))
-    finally:
-        b.step = inner
-    return {"state": np.stack(states, 1), "ctrl": np.stack(ctrls, 1), "torque": np.stack(torques, 1),
-            "done": np.concatenate(done, 1), "variant": np.stack(variants, 1), "dt": env.physics_dt}
-
-
-def chunks(rec: dict, length: int, inputs: str = "ctrl") -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(initial states, inputs (rec[inputs]: the motors' "ctrl", or the applied "torque"), states `length`
-    steps later, model variant) of every chunk that no reset crosses."""
-    S, C, D, V = rec["state"], rec[inputs], rec["done"], rec["variant"]
-    n, T = C.shape[:2]
-    init, ctrl, end, var = [], [], [], []
-    for k in range(0, T - length, length):
-        for r in range(n):
-            if not D[r, k:k + length].any():
-                init.append(S[r, k])
-                ctrl.append(C[r, k:k + length])
-                end.append(S[r, k + length])
-                var.append(V[r, k])
-    return np.array(init), np.array(ctrl), np.array(end), np.array(var, dtype=int)
-
-
-def on_grid(ctrl: np.ndarray, dt_rec: float, dt: float) -> np.ndarray:
-    """Inputs recorded every dt_rec held (dt < dt_rec) or averaged (dt > dt_rec) on a dt grid."""
-    k = dt_rec / dt
-    if abs(k - round(k)) < 1e-9 and round(k) >= 1:
-        return np.ascontiguousarray(np.repeat(ctrl, int(round(k)), axis=1))
-    j = dt / dt_rec
-    if abs(j - round(j)) > 1e-9:
-        raise SystemExit(f"timestep {dt} is not a multiple or divisor of the recorded {dt_rec}")
-    j = int(round(j))
-    n, L, nu = ctrl.shape
-    return np.ascontiguousarray(ctrl[:, : L - L % j].reshape(n, L // j, j, nu).mean(2))
-
-
-def convert_states(rows: np.ndarray, src: mujoco.MjModel, dst: mujoco.MjModel) -> np.ndarray:
-    """FULLPHYSICS rows of one scene as rows of a variant (same joints; another equality count changes
-    the row's size): qpos, qvel and time carried over, the rest as the variant compiles it."""
-    if mujoco.mj_stateSize(src, SPEC) == mujoco.mj_stateSize(dst, SPEC):
-        return rows
-    nq, nv = src.nq, src.nv
-    d = mujoco.MjData(dst)
-    out = np.zeros((len(rows), mujoco.mj_stateSize(dst, SPEC)))
-    for i, r in enumerate(rows):
-        d.time, d.qpos[:], d.qvel[:] = r[0], r[1:1 + nq], r[1 + nq:1 + nq + nv]
-        mujoco.mj_getState(dst, d, out[i], SPEC)
-    return out
-
-
-class Replay:
-    """Times `mujoco.rollout` of one compiled model on the recorded chunks."""
-
-    def __init__(self, m: mujoco.MjModel, init: np.ndarray, ctrl: np.ndarray, dt_rec: float, s: Setting,
-                 rec_model: mujoco.MjModel, variants: list | None = None, variant: np.ndarray | None = None):
-        self.m = m
-        self.nthread = s.nthread or 1
-        self.init = np.ascontiguousarray(convert_states(init, rec_model, m))
-        self.ctrl = on_grid(ctrl, dt_rec, m.opt.timestep)
-        n, L = self.ctrl.shape[:2]
-        self.batch = min(s.batch or n, n)
-        self.chunk_size = s.chunk_size or None
-        self.datas = [mujoco.MjData(m) for _ in range(self.nthread)]
-        # one model per row: the env's domain-randomization variant the recorded world stepped, else m
-        self.models = [m] * n if variants is None else [variants[v] for v in variant]
-        self.state = self.sens = None
-        self.pool = rollout.Rollout(nthread=self.nthread if self.nthread > 1 else 0)
-
-    def _buffers(self, keep: bool):
-        if keep and self.state is None:
-            L = self.ctrl.shape[1]
-            self.state = np.zeros((self.batch, L, mujoco.mj_stateSize(self.m, SPEC)))
-            self.sens = np.zeros((self.batch, L, self.m.nsensordata))
-        if not keep:
-            self.state = self.sens = None
-
-    def run(self, lo: int, hi: int | None = None) -> int:
-        """Roll out rows lo .. min(lo + batch, hi); the physics steps taken."""
-        hi = min(lo + self.batch, len(self.init) if hi is None else hi)
-        k = hi - lo
-        if k <= 0:
-            return 0
-        init, ctrl = self.init[lo:hi], self.ctrl[lo:hi]
-        kw = {"chunk_size": self.chunk_size} if self.chunk_size else {}
-        self.pool.rollout(self.models[lo:hi], self.datas, init, ctrl, nstep=ctrl.shape[1], state=self.state[:k],
-                          sensordata=self.sens[:k], skip_checks=True, **kw)
-        return k * ctrl.shape[1]
-
-    def time_rows(self, lo: int, n: int) -> tuple[int, float, float]:
-        """(physics steps, CPU seconds of this process, wall seconds) rolling out rows lo .. lo + n."""
-        self._buffers(True)
-        self.run(lo, lo + min(n, 4))  # warm up (first touch of the buffers)
-        steps, c0, w0 = 0, time.process_time(), time.perf_counter()
-        for start in range(lo, lo + n, self.batch):
-            steps += self.run(start, lo + n)
-        return steps, time.process_time() - c0, time.perf_counter() - w0
-
-    def rate(self, min_seconds: float) -> float:
-        """Physics steps per wall second over at least one pass over all chunks and min_seconds."""
-        steps, t0 = 0, time.perf_counter()
-        while steps == 0 or time.perf_counter() - t0 < min_seconds:
-            steps += self.time_rows(0, len(self.init))[0]
-        rate = steps / (time.perf_counter() - t0)
-        self._buffers(False)
-        return rate
-
-    def drift(self, end: np.ndarray) -> float:
-        """Mean base-position difference (m) between the replay's last state and the recorded one."""
-        lay = slice(1, 4)  # FULLPHYSICS: time, then qpos (base x, y, z first)
-        self._buffers(True)
-        diffs = []
-        for lo in range(0, len(self.init), self.batch):
-            k = self.run(lo) // self.ctrl.shape[1]
-            diffs.append(np.linalg.norm(self.state[:k, -1, lay] - end[lo:lo + k, lay], axis=1))
-        self._buffers(False)
-        return float(np.concatenate(diffs).mean())
-
-    def close(self):
-        self._buffers(False)
-        self.pool.close()
-
-
 # ----------------------------------------------------------------------------- the benchmark
 @dataclass
 class Case:
@@ -660,7 +508,8 @@ def run(settings: list[Setting], terrains: list[str], robots: int, record_robots
                 env.close()
                 row["contacts_lost"] = contacts_lost(m_s, pairs)
                 inputs = ctrl if s.motor == "engine" else chunks(rec, chunk, "torque")[1]
-                replays[(s.name, tname)] = Replay(m_s, init, inputs, rec["dt"], s, case.probe0.m)
+                replays[(s.name, tname)] = Replay(m_s, init, inputs, rec["dt"], case.probe0.m, nthread=s.nthread,
+                                                  batch=s.batch, chunk_size=s.chunk_size)
                 if s.name == "today":
                     res["replay_drift_cm"][tname] = 100 * replays[(s.name, tname)].drift(end)
                 log(f"  {s.name:<22} " + ", ".join(f"{k} {v:.3g}" for k, v in row.items() if isinstance(v, float)))

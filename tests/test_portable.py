@@ -18,8 +18,8 @@ MACHINE_PATH = re.compile(rb"(?<![\w.~:/-])/(?:work|tmp|root|home|Users|private/
 # (a colour such as #444444 has more digits; an anchor or an HTML entity has a letter or & before it)
 TRACKER = re.compile(r"\bissues?[\s-]+#?\d+\b|(?<![\w&#/\"'=-])#\d{1,4}(?![\w-])", re.IGNORECASE)
 
-# files another change is rewriting now: they still cite tracker numbers and are cleaned with it
-PENDING_TRACKER = {"benchmarks/env.py", "benchmarks/physics.py"}
+# files another change is rewriting now: they still cite tracker numbers and are cleaned with it (none left)
+PENDING_TRACKER: set[str] = set()
 
 
 def committed() -> list[str]:
