@@ -10,7 +10,9 @@ and "critic" (clean).
 
 The MDP is declared in linkforge/rl/mdp/: reward, observation, termination, event and curriculum
 terms, each a function with its config keys beside it; the managers built here from the config
-call the terms that are on. This module steps the physics and keeps the state the terms read.
+call the terms that are on. This module steps the physics; after each step it reads the robots' state out
+of it once (`env.state`, an immutable linkforge.rl.mdp.state.RobotState whose fields are also the env's
+read-only attributes of the same names), and the terms read that.
 
 Attributes the benchmarks read: `energy` (J, per robot since its last reset), `base_pos` (N, 3),
 `motor_torque` and `motor_vel` (N, A, last physics step), `dt` (policy step, s), `physics_dt`,
@@ -30,9 +32,11 @@ from linkforge.rl.config import ConfigError, load_config, with_observations
 from linkforge.rl.mdp.actions import applied_actions
 from linkforge.rl.mdp.curriculum import CurriculumManager
 from linkforge.rl.mdp.events import EventManager, ResetState
-from linkforge.rl.mdp.frames import quat_rotate_inverse, yaw_of
+from linkforge.rl.mdp.frames import yaw_of
 from linkforge.rl.mdp.observations import ObservationManager
 from linkforge.rl.mdp.rewards import FOOT_MOTION_TERMS, RewardManager, RewardState
+from linkforge.rl.mdp.state import FIELDS as STATE_FIELDS
+from linkforge.rl.mdp.state import StateReader
 from linkforge.rl.mdp.terminations import TerminationManager
 from linkforge.rl.motor import MotorLaw, motor_envelope, motor_limits
 from linkforge.rl.robot import design_of_env
@@ -112,7 +116,6 @@ class LinkforgeEnv(_VecEnvBase):
         # the episode sums are rows of one (terms, N) tensor, made here (not inside a caller's inference mode)
         self._episode_sums = torch.zeros(len(self.reward_manager.names), self.num_envs, device=self.device)
         self.episode_sums = dict(zip(self.reward_manager.names, self._episode_sums, strict=True))  # row views
-        self.foot_clearance = self.foot_vel_xy = None  # (N, F) m above the ground, (N, F, 2) m/s, when tracked
         self.termination_manager = TerminationManager(self)
         self.curriculum_manager = CurriculumManager(self)
         self.observation_manager = ObservationManager(self)
@@ -219,49 +222,11 @@ class LinkforgeEnv(_VecEnvBase):
         return bool(self.curriculum_manager.terms)
 
     # ------------------------------------------------------------------ state
-    def _read_out_indices(self):
-        """The index tensors _refresh gathers with, on the env's device, made once (it runs every step)."""
-        dev = self.device
-        self._q_idx_dev, self._v_idx_dev = self.q_idx.to(dev).long(), self.v_idx.to(dev).long()
-        self._gravity = torch.tensor([[0.0, 0.0, -1.0]], device=dev).expand(self.num_envs, 3)
-        fa = self.foot_adr.to(dev).long()
-        self._foot_found_idx = fa
-        self._foot_force_idx = fa.unsqueeze(1) + torch.arange(1, 4, device=dev)  # (F, 3): fx, fy, fz
-        ma = self.foot_motion_adr.to(dev)
-        self._foot_xyz_idx = ma.unsqueeze(1) + torch.arange(0, 3, device=dev)
-        self._foot_vxy_idx = ma.unsqueeze(1) + torch.arange(3, 5, device=dev)
-        self._col_idx = self.col_adr.to(dev)
-
     def _refresh(self):
-        b = self.backend
-        dev, f = self.device, self.fdtype
-        if not hasattr(self, "_q_idx_dev"):
-            self._read_out_indices()
-        qpos = b.qpos.to(dev)
-        qvel = b.qvel.to(dev)
-        base = qpos[:, 0:7].to(f)
-        self.base_pos = base[:, 0:3]
-        quat = base[:, 3:7]
-        self.base_quat = quat / quat.norm(dim=1, keepdim=True).clamp(min=1e-9)
-        vel = qvel[:, 0:6].to(f)
-        # the base velocity and gravity into the base frame, in one rotation
-        body = quat_rotate_inverse(self.base_quat, torch.stack([vel[:, 0:3], self._gravity], dim=1))
-        self.base_lin_vel, self.projected_gravity = body[:, 0], body[:, 1]
-        self.base_ang_vel = vel[:, 3:6]  # free joint angular velocity is in the body frame
-        self.dof_pos = qpos[:, self._q_idx_dev].to(f)
-        self.dof_vel = qvel[:, self._v_idx_dev].to(f)
-        sd = b.sensordata.to(dev, f)
-        self.foot_found = sd[:, self._foot_found_idx] > 0
-        self.foot_forces = sd[:, self._foot_force_idx]  # (N, F, 3)
-        if self.track_feet:  # only a term that reads them pays for the terrain lookups
-            foot_xyz = sd[:, self._foot_xyz_idx]  # (N, F, 3) world
-            self.foot_vel_xy = sd[:, self._foot_vxy_idx]
-            ground = self.terrain.height_at(foot_xyz[..., 0].flatten(), foot_xyz[..., 1].flatten())
-            self.foot_clearance = foot_xyz[..., 2] - ground.view(self.num_envs, -1) - self.foot_site_height
-        self.collisions = (sd[:, self._col_idx] > 0).sum(dim=1) if self._col_idx.numel() else \
-            torch.zeros(self.num_envs, device=dev)
-        self.base_contact = sd[:, self.info.base_sensor] > 0
-        self.ground_under_base = self.terrain.height_at(self.base_pos[:, 0], self.base_pos[:, 1])
+        """Read the robots' state out of the physics (env.state, linkforge.rl.mdp.state)."""
+        if not hasattr(self, "_state_reader"):
+            self._state_reader = StateReader(self, self.track_feet)
+        self.state = self._state_reader.read(self.backend)
 
     # ------------------------------------------------------------------ rsl_rl API
     def get_observations(self) -> TensorDict:
@@ -278,9 +243,10 @@ class LinkforgeEnv(_VecEnvBase):
         self._refresh()
         s = self.cfg["sim"]
         # NaN fails every `<=`: a non-finite speed counts as too fast
-        bad |= ~torch.isfinite(self.base_pos).all(1) | ~(self.dof_vel.abs().amax(1) <= float(s["max_joint_vel"]))
-        bad |= ~(self.base_lin_vel.norm(dim=1) <= float(s["max_base_vel"]))
-        self.commands.update_yaw_rate(yaw_of(self.base_quat))
+        st = self.state
+        bad |= ~torch.isfinite(st.base_pos).all(1) | ~(st.dof_vel.abs().amax(1) <= float(s["max_joint_vel"]))
+        bad |= ~(st.base_lin_vel.norm(dim=1) <= float(s["max_base_vel"]))
+        self.commands.update_yaw_rate(yaw_of(st.base_quat))
         self._check_termination(bad)
         self._compute_reward(bad)
         env_ids = self.reset_buf.nonzero(as_tuple=False).flatten()
@@ -293,7 +259,7 @@ class LinkforgeEnv(_VecEnvBase):
         self.event_manager.on_step(self, self.common_step)  # pushes
         self._refresh() if env_ids.numel() else None
         self.last_actions = self.actions.clone()
-        self.last_dof_vel = self.dof_vel.clone()
+        self.last_dof_vel = self.state.dof_vel.clone()
         self._compute_observations()
         self.extras["time_outs"] = self.time_out_buf.clone()
         self.extras["log"]["/unstable_resets"] = float(self.unstable_count)
@@ -332,19 +298,20 @@ class LinkforgeEnv(_VecEnvBase):
         self.fall_count += int((self.terminated & ~self.time_out_buf).sum())
 
     def _reward_state(self, first_contact) -> RewardState:
+        st = self.state
         return RewardState(
-            base_lin_vel=self.base_lin_vel, base_ang_vel=self.base_ang_vel, projected_gravity=self.projected_gravity,
-            base_height=self.base_pos[:, 2] - self.ground_under_base, commands=self.commands.commands,
-            dof_pos=self.dof_pos, dof_vel=self.dof_vel, last_dof_vel=self.last_dof_vel, torques=self.motor_torque,
+            base_lin_vel=st.base_lin_vel, base_ang_vel=st.base_ang_vel, projected_gravity=st.projected_gravity,
+            base_height=st.base_pos[:, 2] - st.ground_under_base, commands=self.commands.commands,
+            dof_pos=st.dof_pos, dof_vel=st.dof_vel, last_dof_vel=self.last_dof_vel, torques=self.motor_torque,
             actions=self.actions, last_actions=self.last_actions, default_dof_pos=self.default_dof_pos,
-            foot_forces=self.foot_forces, feet_air_time=self.feet_air_time, first_contact=first_contact,
-            foot_clearance=self.foot_clearance, foot_vel_xy=self.foot_vel_xy,
-            collisions=self.collisions, terminated=self.terminated & ~self.time_out_buf,
+            foot_forces=st.foot_forces, feet_air_time=self.feet_air_time, first_contact=first_contact,
+            foot_clearance=st.foot_clearance, foot_vel_xy=st.foot_vel_xy,
+            collisions=st.collisions, terminated=self.terminated & ~self.time_out_buf,
             dof_pos_limits=self.dof_pos_limits, dof_vel_limits=self.dof_vel_limits,
             torque_limits=self.torque_limit_now, dt=self.dt)
 
     def _compute_reward(self, bad):
-        contact = self.foot_found & (self.foot_forces[:, :, 2].abs() > 1.0)
+        contact = self.state.foot_found & (self.state.foot_forces[:, :, 2].abs() > 1.0)
         contact_filt = contact | self.last_contacts
         self.last_contacts = contact
         first_contact = (self.feet_air_time > 0.0) & contact_filt
@@ -428,3 +395,11 @@ class LinkforgeEnv(_VecEnvBase):
     @property
     def num_obs(self) -> int:
         return int(self._obs["policy"].shape[1])
+
+
+def _state_view(name: str) -> property:
+    return property(lambda env: getattr(env.state, name), doc=f"env.state.{name} (read-only)")
+
+
+for _name in STATE_FIELDS:  # the terms and the benchmarks read the state as the env's attributes
+    setattr(LinkforgeEnv, _name, _state_view(_name))
