@@ -30,6 +30,7 @@ from tensordict import TensorDict
 
 from linkforge.rl.config import ConfigError, load_config, with_observations
 from linkforge.rl.mdp.actions import applied_actions
+from linkforge.rl.mdp.actuators import JointActuators
 from linkforge.rl.mdp.curriculum import CurriculumManager
 from linkforge.rl.mdp.events import EventManager, ResetState
 from linkforge.rl.mdp.frames import yaw_of
@@ -64,11 +65,6 @@ def terrain_from_cfg(tc: dict) -> Terrain:
 
 
 __all__ = ["LinkforgeEnv", "motor_envelope", "motor_limits", "terrain_from_cfg"]
-
-
-def _torch(a, device, dtype) -> torch.Tensor:
-    """A backend array (numpy on the CPU backend, torch on the others) as an env tensor."""
-    return (torch.from_numpy(a) if isinstance(a, np.ndarray) else a).to(device, dtype)
 
 
 class LinkforgeEnv(_VecEnvBase):
@@ -160,15 +156,10 @@ class LinkforgeEnv(_VecEnvBase):
         self._bind_motor_arrays()
 
     def _bind_motor_arrays(self):
-        """What _motor_inputs and _advance compute with, in the backend's own array type (Backend.arrays())."""
-        bd = self.bdev
-        numpy = isinstance(self.backend.arrays()[0], np.ndarray)
-        conv = (lambda t: t.detach().cpu().numpy()) if numpy else (lambda t: t.to(bd))  # noqa: E731
-        self._motor_arrays = {
-            "numpy": numpy, "xp": np if numpy else torch, "v_idx": conv(self.v_idx.long()),
-            "home": conv(self.home.to(bd)[self.q_idx.long()]),  # float64: the joint targets are home + scale a
-            "wheel": conv(self.wheel) if bool(self.wheel.any()) else None,
-            "stall": conv(self.stall), "no_load": conv(self.no_load)}
+        """The actuator term over the backend's own array type (Backend.arrays())."""
+        home = self.home.to(self.bdev)[self.q_idx.long()]
+        self.actuators = JointActuators(self.backend, self.cfg["control"], self.v_idx, home, self.wheel, self.stall,
+                                        self.no_load)
 
     def _buffers(self):
         N, A, nfeet, dev = self.num_envs, self.num_actions, len(LEGS), self.device
@@ -266,29 +257,16 @@ class LinkforgeEnv(_VecEnvBase):
         return self._obs, self.rew_buf.clone(), self.reset_buf.clone().long(), self.extras
 
     def _motor_inputs(self, actions: torch.Tensor):
-        """The motors' inputs (float64): joint targets q0 + scale a, wheels' speeds wheel_scale a; numpy for a
-        backend whose arrays are numpy (small numpy ops cost a fraction of torch's on the CPU)."""
-        m = self._motor_arrays
-        a = actions.numpy().astype(np.float64) if m["numpy"] else actions.to(m["home"].device, torch.float64)
-        target = m["home"] + self.action_scale * a
-        if m["wheel"] is not None:
-            target = m["xp"].where(m["wheel"], a * float(self.cfg["control"]["wheel_action_scale"]), target)
-        return target
+        """The motors' inputs for the actions (linkforge.rl.mdp.actuators)."""
+        return self.actuators.inputs(actions)
 
     def _advance(self, ctrl) -> torch.Tensor:
         """All physics steps of one policy step in one backend call; the motor read-outs of the last physics
         step and the step's energy; returns the robots whose physics went wrong."""
-        b, m = self.backend, self._motor_arrays
-        dev, f = self.device, self.fdtype
-        qd0 = b.arrays()[1][:, m["v_idx"]] if self.nsub == 1 else None
-        b.step(ctrl, self.nsub)
-        force, qvel = b.step_force, b.step_qvel[:, :, m["v_idx"]]  # (N, nsub, A): each step's torque, speed after
-        qd = qd0 if qd0 is not None else qvel[:, -2]  # the speed the last torque met
-        lim = motor_envelope(force[:, -1], qd, m["stall"], m["no_load"])[1]
-        self.energy_step = _torch(abs(force * qvel).sum((1, 2)) * self.physics_dt, dev, f)
-        self.motor_torque, self.motor_vel = _torch(force[:, -1], dev, f), _torch(qvel[:, -1], dev, f)
-        self.limit_vel, self.torque_limit_now = _torch(qd, dev, f), _torch(lim, dev, f)
-        return _torch(b.unstable(), dev, torch.bool)
+        r = self.actuators.advance(self.backend, ctrl, self.nsub, self.physics_dt, self.device, self.fdtype)
+        self.energy_step, self.motor_torque, self.motor_vel = r.energy, r.torque, r.vel
+        self.limit_vel, self.torque_limit_now = r.limit_vel, r.limit
+        return r.unstable
 
     # ------------------------------------------------------------------ MDP (the terms: linkforge/rl/mdp/)
     def _check_termination(self, bad):

@@ -4,7 +4,9 @@ One module per kind of term: `rewards`, `observations`, `terminations`, `events`
 randomization, reset state, pushes) and `curriculum`. Each holds its term functions, registered
 with their declaration beside them (the config keys they take, their scale and noise, when they are
 on), and the manager that builds the active terms from a training config and calls them for the
-env (linkforge/rl/env.py). `terms` has what every kind shares.
+env (linkforge/rl/env.py). `terms` has what every kind shares; `state` the robots' state the terms read
+(one immutable RobotState per step); `actuators` the actuator term (actions to motor inputs, and what the
+motors did).
 
 A new reward or observation is one function here plus one entry in linkforge/rl/config.py DEFAULTS
 (a reward's default weight in rewards.scales; an observation's place in observations.terms).
