@@ -151,7 +151,7 @@ class RobotModel:
     home: dict  # joint name -> angle at the home pose (all 0: the loops are closed at q = 0)
     base_height: float  # m, root height above the ground at home so the feet touch it
     design: object = None  # the RobotDesign it was built from
-    variant: str = "closed"  # "closed" or "open-chain"
+    variant: str = "closed"  # "closed", "open-chain" or "cut-chain"
     collision: str = "primitives"
     notes: tuple[str, ...] = ()  # how approximations were made (e.g. lumped masses)
 

@@ -142,22 +142,30 @@ def build_open_chain(model: RobotModel) -> RobotModel:
                                  kj.limits))
         elif jt.role == "wheel":
             wheels.append(a)
-    legs = tuple(Leg(lg.name, lg.hip_point, lg.mirrored,
-                     tuple(_rename(None if lg.name == "limb" else lg.name, r) for r in CHAIN_ROLES), lg.foot_site)
-                 for lg in model.legs)
-    low = [lowest_point(g, poses[b.name], model.meshes) for b in bodies for g in b.collisions]
     notes = (
         "links 3 and 4 removed: link4's mass lumped into link1, link3's into link2, rigidly at the home pose",
         "thigh = motor B angle; knee = theta2(theta1) - theta2_home, theta1 = theta1_home + qB - qA",
         "tau_motor = J^T tau_chain, J = d(hip, thigh, knee)/d(hip, motor_a, motor_b)",
     )
+    return chain_model(model, tuple(bodies), tuple(joints), tuple(acts + wheels), "open-chain", notes)
+
+
+def chain_model(model: RobotModel, bodies: tuple, joints: tuple, actuators: tuple, variant: str,
+                notes: tuple) -> RobotModel:
+    """A serial-chain variant of a closed model: its bodies, joints and actuators, legs of the chain
+    roles (hip, thigh, knee), no closures, the meshes its bodies use, and the feet on the ground."""
+    poses = model.poses()
+    legs = tuple(Leg(lg.name, lg.hip_point, lg.mirrored,
+                     tuple(_rename(None if lg.name == "limb" else lg.name, r) for r in CHAIN_ROLES), lg.foot_site)
+                 for lg in model.legs)
+    low = [lowest_point(g, poses[b.name], model.meshes) for b in bodies for g in b.collisions]
     return RobotModel(
-        name=f"{model.name}_open_chain", limb_type=model.limb_type, root=model.root, floating=model.floating,
-        bodies=tuple(bodies), joints=tuple(joints), closures=(), actuators=tuple(acts + wheels),
+        name=f"{model.name}_{variant.replace('-', '_')}", limb_type=model.limb_type, root=model.root,
+        floating=model.floating, bodies=bodies, joints=joints, closures=(), actuators=actuators,
         sites=model.sites, legs=legs, meshes=_used_meshes(model.meshes, bodies),
         home={j.name: 0.0 for j in joints if j.type != "free"},
         base_height=model.base_height - min(low) if low else model.base_height,
-        design=model.design, variant="open-chain", collision=model.collision, notes=notes,
+        design=model.design, variant=variant, collision=model.collision, notes=notes,
     )
 
 

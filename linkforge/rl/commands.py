@@ -122,7 +122,8 @@ def _num(v, fmt="{:.3g}"):
 @click.command()
 @robot_options
 @click.option("--model", "model", type=click.Choice(MODELS), default="closed", show_default=True,
-              help="closed: the true loop; open-chain: the loop cut into a serial chain (the paper's Isaac Gym model).")
+              help="closed: the true loop; open-chain: the loop cut into a serial chain, links 3 and 4 lumped; "
+                   "cut-chain: cut as the paper's repository cut it, links 3 and 4 dropped.")
 @click.option("--terrain", type=click.Choice(TERRAINS), default="flat", show_default=True)
 @click.option("--envs", type=Bounded("envs", 1, MAX_ENVS, integer=True), default=None,
               help="Robots stepped together (default: the limb config's, sized for 2 cores).")

@@ -22,7 +22,7 @@ from linkforge.terrain import TerrainError, require_training
 from linkforge.terrain import names as terrain_names
 
 LIMBS = ("bennett", "planar", "spherical", "bennett-wheel")
-MODELS = ("closed", "open-chain")
+MODELS = ("closed", "open-chain", "cut-chain")  # linkforge.rl.scene.MODEL_XML
 TERRAINS = terrain_names("train")  # linkforge.terrain's registry: flat, rough, course-types
 BACKENDS = ("mujoco", "warp")
 SOLVERS = ("", "newton", "cg", "pgs")  # sim.solver ("": the model's)

@@ -63,6 +63,12 @@ def cached_build_dir(design, model: str = "closed", cache_dir: Path | None = Non
     return root / f"{_safe_name(design.name)}-{model}-{key}"
 
 
+# each model kind (linkforge.rl.config.MODELS): the build format that writes it and its robot.xml in the build
+MODEL_XML = {"closed": ("mjcf", Path("mjcf/robot.xml")),
+             "open-chain": ("open-chain", Path("open_chain/mjcf/robot.xml")),
+             "cut-chain": ("cut-chain", Path("cut_chain/mjcf/robot.xml"))}
+
+
 def robot_xml_path(robot, model: str = "closed", cache_dir: Path | None = None) -> Path:
     """Build (once, cached by the design) the MJCF of a robot and return its robot.xml.
 
@@ -73,13 +79,15 @@ def robot_xml_path(robot, model: str = "closed", cache_dir: Path | None = None) 
 
     design = for_limb(robot) if isinstance(robot, str) else robot
     out = cached_build_dir(design, model, cache_dir)
-    rel = Path("mjcf/robot.xml") if model == "closed" else Path("open_chain/mjcf/robot.xml")
+    if model not in MODEL_XML:
+        raise SceneError(f"model = {model!r} is unknown: choose one of {', '.join(MODEL_XML)}")
+    fmt, rel = MODEL_XML[model]
     if not (out / rel).exists():
         out.parent.mkdir(parents=True, exist_ok=True)
         with cache_lock(out):
             if not (out / rel).exists():  # another process (a study's other training) may have built it meanwhile
                 log.info("building %s (%s) into %s", design.name, model, out)
-                build(design, out, formats="mjcf" if model == "closed" else "open-chain", force=True)
+                build(design, out, formats=fmt, force=True)
     if not (out / rel).exists():
         raise SceneError(f"model = {model!r}: the build wrote no {rel} under {out}")
     return out / rel

@@ -15,6 +15,7 @@ import numpy as np
 ELSEWHERE = {
     "mjcf": "MuJoCo compiles it in tests/model/test_mjcf.py",
     "open-chain": "MuJoCo compiles it in tests/model/test_mjcf.py and tests/check/test_check.py",
+    "cut-chain": "MuJoCo compiles it in tests/model/test_cut_chain.py",
 }
 
 
