@@ -76,7 +76,15 @@ DEFAULTS: dict = {
         "action_latency": 0,
         # hold each joint target inside its joint's range (less 0.02 rad), as deploy holds it on the servos
         "clip_targets": False,
+        # the motors as hard clips instead of the catalogue motor (linkforge.rl.motor): effort_limit > 0 N m is a
+        # torque clip with no torque-speed envelope; velocity_limit > 0 rad/s clamps every leg joint's speed after
+        # each physics step (linkforge.rl.robot_setup). 0: the motor's stall torque and envelope, no clamp.
+        "effort_limit": 0.0,
+        "velocity_limit": 0.0,
     },
+    # kg of each body of a part (base; hip, link1..link4 of every leg), its inertia scaled with it about the
+    # same centre of mass; 0 keeps the model's (linkforge.rl.robot_setup)
+    "masses": {"base": 0.0, "hip": 0.0, "link1": 0.0, "link2": 0.0, "link3": 0.0, "link4": 0.0},
     "init": {
         "base_height_margin": 0.02,  # m above the feet touching the ground
         "joint_noise": 0.0,  # rad, uniform
@@ -411,6 +419,10 @@ def validate(cfg: dict) -> None:
     imu = cfg.get("hardware", {}).get("imu", "")
     if imu not in IMUS:
         raise ConfigError(f"hardware.imu = {imu!r} is unknown: choose one of {', '.join(map(repr, IMUS))}")
+    for k in ("effort_limit", "velocity_limit"):
+        _positive(f"control.{k}", c.get(k, 0.0), zero_ok=True)
+    for k, v in cfg.get("masses", {}).items():
+        _positive(f"masses.{k}", v, zero_ok=True)
     r = cfg["randomization"]
     for k in ("link_mass_scale", "motor_strength"):
         v = r.get(k, [1.0, 1.0])

@@ -36,6 +36,7 @@ from linkforge.rl.mdp.rewards import FOOT_MOTION_TERMS, RewardManager, RewardSta
 from linkforge.rl.mdp.terminations import TerminationManager
 from linkforge.rl.motor import MotorLaw, motor_envelope, motor_limits
 from linkforge.rl.robot import design_of_env
+from linkforge.rl.robot_setup import apply_masses, with_velocity_clamp
 from linkforge.rl.scene import LEGS, apply_sim_options, load_scene, robot_xml_path
 from linkforge.rl.velocity import VelocityCommands
 from linkforge.terrain import Terrain, training_terrain
@@ -97,6 +98,7 @@ class LinkforgeEnv(_VecEnvBase):
         m, info, _ = load_scene(xml, self.terrain, visual=visual, dt=self.physics_dt,
                                 friction=float(cfg["terrain"]["friction"]), motor=MotorLaw.from_control(c),
                                 foot_motion=self.track_feet)
+        apply_masses(m, cfg.get("masses"))  # the config's body masses, if any (linkforge.rl.robot_setup)
         stall, no_load = motor_limits(m)
         stall = stall * float(c["torque_scale"])
         apply_sim_options(m, s)  # the sim section's solver options ("" / 0: the model's)
@@ -129,7 +131,9 @@ class LinkforgeEnv(_VecEnvBase):
             # The env's torch ops are small; torch's OpenMP workers spinning beside the rollout
             # threads halved the physics rate here (6.8K vs 13.7K steps/s, 256 robots, 2 cores).
             torch.set_num_threads(int(e.get("torch_threads", 1)))
-        self.backend = make_backend(e["backend"], self.models, self.num_envs, e["device"], int(e["nthread"]))
+        self.backend = with_velocity_clamp(make_backend(e["backend"], self.models, self.num_envs, e["device"],
+                                                        int(e["nthread"])), self.cfg["control"], self.info.act_dof,
+                                           self.info.is_wheel)
         self.bdev = self.backend.device
         self.fdtype = torch.float32
 

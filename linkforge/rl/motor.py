@@ -44,9 +44,13 @@ class MotorLaw:
     kd: float = 0.5
     wheel_kd: float = 0.5
     torque_scale: float = 1.0
+    # > 0: every leg motor is a PD servo clipped at this torque (N m), with no torque-speed envelope; and the
+    # speed limit its user data records (rad/s; 0: the motor's no-load speed). See hard_clip.
+    effort_limit: float = 0.0
+    velocity_limit: float = 0.0
 
     def __post_init__(self):
-        for k in ("kp", "kd", "wheel_kd"):
+        for k in ("kp", "kd", "wheel_kd", "effort_limit", "velocity_limit"):
             if not getattr(self, k) >= 0:
                 raise MotorError(f"{k} = {getattr(self, k)!r} is invalid: must be >= 0")
         if not self.torque_scale > 0:
@@ -56,7 +60,8 @@ class MotorLaw:
     def from_control(cls, c: dict) -> MotorLaw:
         """From a training config's `control` section."""
         return cls(kp=float(c["stiffness"]), kd=float(c["damping"]), wheel_kd=float(c["wheel_damping"]),
-                   torque_scale=float(c["torque_scale"]))
+                   torque_scale=float(c["torque_scale"]), effort_limit=float(c.get("effort_limit", 0.0)),
+                   velocity_limit=float(c.get("velocity_limit", 0.0)))
 
 
 def motor_envelope(tau, qd, stall, no_load):
@@ -127,9 +132,28 @@ def set_dcmotors(spec: mujoco.MjSpec, law: MotorLaw) -> None:
         stall, no_load = float(user[0]) * law.torque_scale, float(user[1])
         _check([stall], [no_load])
         wheel = is_wheel(a.name)
+        if law.effort_limit > 0 and not wheel:
+            hard_clip(a, law, no_load)
+            continue
         kp, kd = (0.0, law.wheel_kd) if wheel else (law.kp, law.kd)
         a.set_to_dcmotor(motorconst=[0, 0], resistance=0, nominal=[VOLTS, stall, no_load],
                          controller=[kp, 0, kd, 0, 0, VOLTS], saturation=[stall, 0, 0], ctrlspec=VEL if wheel else POS)
         a.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
         a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         a.forcerange = [-stall, stall]
+
+
+def hard_clip(a, law: MotorLaw, no_load: float) -> None:
+    """A leg actuator as a plain PD servo, tau = clip(kp (q* - q) - kd qdot, +-effort): legged_gym's torque
+    clip with the URDF's effort, no torque-speed envelope. Its user data becomes (effort, speed limit), the
+    limits the env's reward terms read (motor_limits), the speed limit being law.velocity_limit (else the
+    motor's no-load speed); the speed itself is clamped by linkforge.rl.robot_setup, not here."""
+    effort = law.effort_limit * law.torque_scale
+    a.gaintype, a.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_AFFINE
+    a.dyntype = mujoco.mjtDyn.mjDYN_NONE
+    a.gainprm[:3] = [law.kp, 0.0, 0.0]
+    a.biasprm[:3] = [0.0, -law.kp, -law.kd]
+    a.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+    a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    a.forcerange = [-effort, effort]
+    a.userdata = [law.effort_limit, law.velocity_limit or no_load]
