@@ -235,3 +235,6 @@ def validate(cfg: dict) -> None:
     _int_in("bootstrap draws", b.get("draws"), 100, 100000)
     _int_in("bootstrap seed", b.get("seed"), 0, 2**32 - 1)
     _validate_select(cfg)
+    from linkforge.bench.training_stages import check_overrides
+
+    check_overrides(cfg)  # every limb's rl config of every stage (the model kind included)

@@ -148,7 +148,7 @@ def train_stage(root: Path, cfg: dict, run: Run, say, fresh: bool = False, nthre
             write_atomic(marker, json.dumps({"inputs": want}) + "\n")
         else:
             say(f"{run.stage}: resuming from {latest_checkpoint(run_dir).name}")
-        over = deep_merge(deep_merge(tcfg.get("overrides", {}), run.overrides), tcfg.get("limb", {}).get(run.limb, {}))
+        over = run_overrides(tcfg, run)
         if nthread is not None:
             over = deep_merge(over, {"env": {"nthread": int(nthread)}})
         train(limb=run.limb, model=tcfg["model"], terrain=run.terrain, envs=int(tcfg["envs"]),
@@ -159,6 +159,25 @@ def train_stage(root: Path, cfg: dict, run: Run, say, fresh: bool = False, nthre
     child = (_train_in_process, (str(root), cfg, run, fresh))
     return Stage(run.stage, inputs, [run.checkpoint, f"{run.stage}/config.json"], go, child=child,
                  group=run.stage.split("/")[0])
+
+
+def run_overrides(tcfg: dict, run: Run) -> dict:
+    """A run's rl config over its limb's: train.overrides <- the stage's own <- train.limb.<limb>."""
+    return deep_merge(deep_merge(tcfg.get("overrides", {}), run.overrides), tcfg.get("limb", {}).get(run.limb, {}))
+
+
+def check_overrides(cfg: dict) -> None:
+    """Each limb's rl config of every stage, validated before anything runs: a typo in train.overrides,
+    a stage's overrides or train.limb fails at once, in one line, not hours later at its training."""
+    from linkforge.bench.errors import BenchError
+    from linkforge.rl.config import ConfigError, load_config
+
+    firsts = [policies_of(cfg, limb)[0] for limb in cfg["limbs"]]
+    for run in [r for p in firsts if (r := pretrain_run(cfg, p)) is not None] + [finetune_run(cfg, p) for p in firsts]:
+        try:
+            load_config(run.limb, deep_merge(run_overrides(cfg["train"], run), {"env": {"model": cfg["train"]["model"]}}))
+        except ConfigError as exc:
+            raise BenchError(f"train ({run.stage.split('/')[0]}, {run.limb}): {exc}") from None
 
 
 def _train_in_process(root: str, cfg: dict, run: Run, fresh: bool, threads: int = 1) -> None:
