@@ -12,14 +12,6 @@ PKG = ROOT / "linkforge"
 MAX_MODULE_LINES = 450
 MAX_FUNCTION_LINES = 80
 
-# Names another change is rewriting now (the benchmark study's modules); each leaves the set when it is fixed, and
-# the last test below fails while the set names something that no longer violates, so the set empties itself out.
-# Entries: "path" for a module over the limit, "path:function" for a long function.
-PENDING = {
-    "linkforge/bench/study.py",
-    "linkforge/bench/report.py:claims",
-    "linkforge/bench/traverse.py:run_traverse",
-}
 
 
 def oversized(pkg: Path = PKG, root: Path = ROOT) -> dict[str, int]:
@@ -50,11 +42,7 @@ def test_the_walk_finds_a_long_module_and_a_long_nested_function(tmp_path):
 
 
 def test_no_module_over_450_lines_and_no_function_over_80():
-    found = {k: n for k, n in oversized().items() if k not in PENDING}
+    found = oversized()
     assert not found, "too long (split by what each part is about):\n" + "\n".join(
         f"{k}: {n} lines" for k, n in found.items())
 
-
-def test_the_pending_names_still_violate():
-    fixed = PENDING - set(oversized())
-    assert not fixed, f"now within the limits, drop from PENDING: {sorted(fixed)}"

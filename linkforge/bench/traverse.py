@@ -149,18 +149,7 @@ def run_traverse(
 
     say = progress or log.info
     limbs = parse_limbs(limbs)
-    if not (isinstance(robots, int) and robots >= 1):
-        raise BenchError(f"robots = {robots!r} is invalid: it must be an integer >= 1")
-    if not (time_limit > 0):
-        raise BenchError(f"time-limit = {time_limit!r} s is invalid: it must be > 0 s")
-    if not (stall_time >= 0):
-        raise BenchError(f"stall-time = {stall_time!r} s is invalid: it must be >= 0 s (0: never)")
-    if not (0 < heading_gain <= 20.0):
-        raise BenchError(f"heading-gain = {heading_gain!r} /s is invalid: it must lie in (0, 20] /s")
-    if not (0 < command_speed <= 2.0):
-        raise BenchError(f"command speed = {command_speed!r} m/s is invalid: it must lie in (0, 2] m/s")
-    for d in directions:
-        parse_directions(d)
+    _check_options(robots, time_limit, stall_time, heading_gain, command_speed, directions)
     pol = resolve_policies(limbs, dict(policies or {}))
     out = Path(out)
     if out.exists() and not force:
@@ -202,6 +191,22 @@ def run_traverse(
     with atomic_output_dir(out, force=force) as tmp:
         write_outputs(results, tmp)
     return results
+
+
+def _check_options(robots, time_limit, stall_time, heading_gain, command_speed, directions) -> None:
+    """One `linkforge:` line on the first option of run_traverse out of its range."""
+    if not (isinstance(robots, int) and robots >= 1):
+        raise BenchError(f"robots = {robots!r} is invalid: it must be an integer >= 1")
+    if not (time_limit > 0):
+        raise BenchError(f"time-limit = {time_limit!r} s is invalid: it must be > 0 s")
+    if not (stall_time >= 0):
+        raise BenchError(f"stall-time = {stall_time!r} s is invalid: it must be >= 0 s (0: never)")
+    if not (0 < heading_gain <= 20.0):
+        raise BenchError(f"heading-gain = {heading_gain!r} /s is invalid: it must lie in (0, 20] /s")
+    if not (0 < command_speed <= 2.0):
+        raise BenchError(f"command speed = {command_speed!r} m/s is invalid: it must lie in (0, 2] m/s")
+    for d in directions:
+        parse_directions(d)
 
 
 def _cpus() -> int:
