@@ -63,13 +63,19 @@ def _top_speeds(res: StudyResults, limb: str, d: str) -> Interval | None:
     return _iv(res, f"top speed {limb} {d}", [t.packed() for t in tests], top_speed_stat(t0.speeds, t0.tolerance))
 
 
+def _section(title: str, intro: str, columns: list[str]) -> list[str]:
+    """A report section's heading, its one-paragraph reading guide and its table's header rows."""
+    return [f"## {title}", "", intro, "", "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+
+
 def _limb_rows(res: StudyResults) -> list[str]:
-    lines = ["## Figures across policies", "",
-             "Per limb and direction: the mean over its policies [95% two-level bootstrap interval] (policies: the "
-             "lowest and highest policy's figure). Completion time, energy and COT over the robots that completed "
-             "the course; flat speed over the flat blocks; top speed and COT on flat ground (capability test).", "",
-             "| limb | direction | completed | time (s) | energy (J) | course COT | flat-block speed (m/s) | "
-             "top speed (m/s) | COT at matched speeds |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = _section("Figures across policies",
+                     "Per limb and direction: the mean over its policies [95% two-level bootstrap interval] (policies: "
+                     "the lowest and highest policy's figure). Completion time, energy and COT over the robots that "
+                     "completed the course; flat speed over the flat blocks; top speed and COT on flat ground "
+                     "(capability test).",
+                     ["limb", "direction", "completed", "time (s)", "energy (J)", "course COT",
+                      "flat-block speed (m/s)", "top speed (m/s)", "COT at matched speeds"])
     for limb in res.policies:
         for d in DIRECTIONS:
             runs = res.course(limb, d)
@@ -144,12 +150,12 @@ def _policy_cells(p: PolicyResult, d: str) -> list[str]:
 
 
 def _policy_table(res: StudyResults) -> list[str]:
-    lines = ["## Per policy", "",
-             "Each policy's figures: means over its robots (completion time, energy and COT over those that completed); "
-             "held-out: completed on the held-out course seeds; top speed and mean COT at the matched speeds on flat "
-             "ground.", "",
-             "| policy | training seed | direction | completed | time (s) | energy (J) | course COT | held-out "
-             "completed | top speed (m/s) | COT at matched speeds |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = _section("Per policy",
+                     "Each policy's figures: means over its robots (completion time, energy and COT over those that "
+                     "completed); held-out: completed on the held-out course seeds; top speed and mean COT at the "
+                     "matched speeds on flat ground.",
+                     ["policy", "training seed", "direction", "completed", "time (s)", "energy (J)", "course COT",
+                      "held-out completed", "top speed (m/s)", "COT at matched speeds"])
     for pols in res.policies.values():
         for p in pols:
             for d in DIRECTIONS:

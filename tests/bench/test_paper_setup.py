@@ -16,6 +16,7 @@ from linkforge.bench.presets import PRESETS, load_study_config
 from linkforge.bench.training_stages import finetune_run, policies_of, pretrain_run, run_overrides
 from linkforge.dicts import deep_merge
 from linkforge.rl.config import DEFAULTS, load_config
+from tests.bench.test_study import TINY
 
 # the repository's URDFs as loaded (facts: Bennett 18.4 kg, planar 3.44 kg) and their joint limits
 TOTAL = {"bennett": 18.379, "planar": 3.4433}
@@ -107,17 +108,8 @@ def test_the_robot_trained_is_the_one_the_configuration_says(bench_cache, limb):
         env.step(__import__("torch").zeros(4, m.nu))
 
 
-TINY_TOP = "policies = 2\njobs = 1\n"
-TINY_TABLES = """
-[capability]
-speeds = [0.4, 1.0]
-matched_speeds = [0.4]
-warmup = 0.2
-duration = 0.4
-[traverse]
-time_limit = 1.0
-heldout_seeds = [1]
-"""
+# the study tests' tiny budget, its top-level keys before the configuration's tables and its tables after them
+TINY_TOP, TINY_TABLES = TINY[:TINY.index("[capability]")], TINY[TINY.index("[capability]"):]
 
 
 @pytest.mark.slow

@@ -1,11 +1,13 @@
-"""The committed study (examples/study/, `linkforge study` at its CPU preset): its report is what its
-results say, and its three policies, trained on the earlier leg, are refused on today's robot."""
+"""The committed study (examples/study/, `linkforge study` at its CPU preset on today's robot): its report is
+what its committed results say, it ran today's preset with nothing overridden, each of its K policies per limb
+trained on its own seed through the whole recipe, none was chosen for the verdicts, and they walk today's
+robot."""
 
 import json
 
+import numpy as np
 import pytest
 
-from linkforge.bench.report import render
 from linkforge.terrain.course import CourseSpec
 from tests.conftest import ROOT
 
@@ -13,53 +15,48 @@ STUDY = ROOT / "examples" / "study"
 LIMBS = ("bennett", "planar", "spherical")
 
 
+def _cfg():
+    return json.loads((STUDY / "study.json").read_text())
+
+
 def test_the_committed_report_is_rendered_from_the_committed_results():
-    results = json.loads((STUDY / "traverse" / "results.json").read_text())
-    plots = ["trajectories.png", "speed.png", "cot.png"]
-    assert (STUDY / "traverse" / "report.md").read_text() == render(results, plots)
-    assert results["meta"]["robots"] == 30 and set(results["runs"]) == {f"{lb}/{d}" for lb in LIMBS
-                                                                        for d in ("forward", "sideways")}
-    study = json.loads((STUDY / "study.json").read_text())
-    assert study["preset"] == "cpu" and study["train"]["terrain"] == "rough"
+    from linkforge.bench.study_render import render_study
+
+    assert (STUDY / "report.md").read_text() == render_study(STUDY, _cfg())
 
 
 def test_the_committed_study_ran_todays_cpu_preset_with_nothing_overridden():
-    """A change to the preset (its recipe, budget or selection) leaves examples/study a run of
-    another recipe: rerun the study and commit it with the change."""
+    """A change to the preset (its recipe, budget or tests) leaves examples/study a run of another recipe:
+    rerun the study and commit it with the change."""
     from linkforge.bench.study import load_study_config
 
-    assert json.loads((STUDY / "study.json").read_text()) == load_study_config("cpu")
+    assert _cfg() == load_study_config("cpu")
+
+
+def test_each_policy_trained_on_its_own_seed_through_the_whole_recipe():
+    cfg = _cfg()
+    k, pre_it, it = cfg["policies"], cfg["train"]["pretrain"]["iterations"], cfg["train"]["iterations"]
+    assert k >= 3 and pre_it > 0
+    for limb in LIMBS:
+        for s in range(cfg["seed"], cfg["seed"] + k):
+            name = f"{limb}_seed{s}"
+            pre = json.loads((STUDY / "pretrain" / name / "config.json").read_text())["env"]
+            fine = json.loads((STUDY / "train" / name / "config.json").read_text())["env"]
+            assert pre["seed"] == fine["seed"] == s and "init_from" not in pre  # from scratch
+            assert fine["init_from"] == f"../../pretrain/{name}/checkpoints/model_{pre_it}.pt"
+            assert (STUDY / "train" / name / "checkpoints" / f"model_{it}.pt").is_file()
+            assert (STUDY / "capability" / name / "results.json").is_file()
+            runs = json.loads((STUDY / "traverse" / name / "results.json").read_text())["runs"]
+            assert {r["summary"]["robots"] for r in runs.values()} == {cfg["traverse"]["robots"]}
 
 
 @pytest.mark.parametrize("limb", LIMBS)
-def test_the_study_policies_of_the_earlier_leg_are_refused_on_todays_robot(limb, bench_cache):
-    """The committed study was trained on the robot before its leg was corrected to the paper's CAD (the README
-    marks its figures pending a rerun): its policies are refused in one line naming the design change, never run
-    on a robot they were not trained on. When the study is rerun, this test goes back to walking the course."""
+def test_the_study_policies_walk_todays_robot(limb, bench_cache):
+    """Each limb's first policy, rebuilt from its run on today's robot, walks the course's first metres."""
     from linkforge.bench.rollout import run_course
-    from linkforge.errors import LinkforgeError
 
-    with pytest.raises(LinkforgeError) as e:
-        run_course(STUDY / "policies" / limb, limb=limb, spec=CourseSpec(), direction="forward", robots=2,
-                   seed=0, time_limit=4.0, cache_dir=bench_cache)
-    assert "design format changed" in str(e.value) and "\n" not in str(e.value)
-
-
-def test_the_committed_policies_are_the_runs_the_validation_courses_chose():
-    """Each limb's committed policy is the training run its selection chose, on validation courses that
-    none of the report's course seeds is."""
-    study = json.loads((STUDY / "study.json").read_text())
-    scored = {study["traverse"]["course_seed"], *study["traverse"]["heldout_seeds"]}
-    results = json.loads((STUDY / "traverse" / "results.json").read_text())
-    assert study["select"]["candidates"] == 2
-    for limb in LIMBS:
-        sel = json.loads((STUDY / "select" / limb / "selection.json").read_text())
-        assert sel["course_seeds"] == study["select"]["course_seeds"] and not scored & set(sel["course_seeds"])
-        assert len(sel["candidates"]) == 2
-        chosen = next(c for c in sel["candidates"] if c["checkpoint"] == sel["chosen"])
-        assert chosen is next(c for c in sel["candidates"] if c["total"] == max(x["total"] for x in sel["candidates"]))
-        for c in sel["candidates"]:  # each total is the sum of its validation benchmarks' completions
-            assert c["total"] == sum(n for per in c["completed"].values() for n in per.values())
-        assert json.loads((STUDY / "policies" / limb / "config.json").read_text())["env"]["seed"] == chosen["training_seed"]
-        for d in ("forward", "sideways"):
-            assert results["runs"][f"{limb}/{d}"]["policy"].endswith(sel["chosen"])
+    raw = run_course(STUDY / "train" / f"{limb}_seed0", limb=limb, spec=CourseSpec(), direction="forward", robots=2,
+                     seed=0, time_limit=4.0, cache_dir=bench_cache)
+    assert raw["model_matches_policy"] is not False
+    gained = np.asarray(raw["pos"])[-1, :, 0] - np.asarray(raw["start_xy"])[:, 0]
+    assert (gained > 1.5).all(), gained  # 1 m/s for 4 s, the first 2 s accelerating
