@@ -147,18 +147,6 @@ def _int_in(name: str, v, lo: int, hi: int, what: str = "") -> None:
         raise BenchError(f"{name} = {v!r} is invalid: it must be an integer in [{lo}, {hi}]{what}")
 
 
-def init_source(tcfg: dict, limb: str) -> Path | None:
-    """The policy a limb's fine-tune starts from when there is no pre-training stage (train.init_from), or None."""
-    src = str(tcfg.get("init_from") or "")
-    if not src:
-        return None
-    if src == "shipped":
-        from linkforge.paths import SHIPPED
-
-        return SHIPPED / limb
-    return Path(src.format(limb=limb)).absolute()
-
-
 def _validate_train(cfg: dict) -> None:
     from linkforge.terrain import TerrainError, require_training
 
@@ -173,6 +161,8 @@ def _validate_train(cfg: dict) -> None:
     _int_in("train pretrain iterations", pre["iterations"], 0, 10**7, " (0: no pre-training stage)")
     if not pre["iterations"]:
         for limb in cfg["limbs"]:
+            from linkforge.bench.training_stages import init_source
+
             src = init_source(t, limb)
             if src is not None and not src.exists():
                 raise BenchError(f"train init_from = {str(src)!r} does not exist for {limb}: give a policy folder or "

@@ -25,10 +25,11 @@ import logging
 import time
 from pathlib import Path
 
-from linkforge.bench.presets import PRESETS, init_source, load_study_config
+from linkforge.bench.presets import PRESETS, load_study_config
 from linkforge.bench.stages import run_stages
 from linkforge.bench.study_render import render_study
 from linkforge.bench.study_stages import stages_for
+from linkforge.bench.training_stages import init_source
 from linkforge.export.writer import write_atomic
 
 __all__ = ["PRESETS", "init_source", "load_study_config", "render_study", "run_study", "stages_for"]

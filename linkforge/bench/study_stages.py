@@ -91,7 +91,7 @@ def traverse_stage(root: Path, cfg: dict, p: Policy, course_seed: int | None = N
 
 
 def wheel_stages(root: Path, cfg: dict, say, fresh: bool = False) -> list[Stage]:
-    from linkforge.bench.presets import init_source
+    from linkforge.bench.training_stages import init_source
 
     w = cfg["wheel"]
     init = init_source(cfg["train"], "bennett-wheel")

@@ -17,10 +17,21 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from linkforge.bench.presets import init_source
 from linkforge.bench.stages import Stage, hash_json
 from linkforge.dicts import deep_merge
 from linkforge.export.writer import write_atomic
+
+
+def init_source(tcfg: dict, limb: str) -> Path | None:
+    """The policy a limb's fine-tune starts from when there is no pre-training stage (train.init_from), or None."""
+    src = str(tcfg.get("init_from") or "")
+    if not src:
+        return None
+    if src == "shipped":
+        from linkforge.paths import SHIPPED
+
+        return SHIPPED / limb
+    return Path(src.format(limb=limb)).absolute()
 
 
 @dataclass(frozen=True)

@@ -148,18 +148,22 @@ def test_killed_benchmark_leaves_nothing_partial(tmp_path, warm_cache, sig, seed
     json.loads((out / "results.json").read_text())
 
 
-# one training run per limb and no held-out seeds: the study's stages are build, train, traverse and report,
-# the three the kill below picks among (the cpu preset's second candidate, its selection on two validation
-# courses and two more benchmarks are stages of the same kinds, and cost three times the run)
+# one policy per limb, pre-trained and fine-tuned, a one-speed capability test and no held-out seeds: the
+# study's stages are build, pretrain, train, capability, traverse and report, the kinds the kill below picks
+# among (the cpu preset's other policies and held-out courses are stages of the same kinds, and cost more)
 STUDY_TOML = """
+policies = 1
+[capability]
+speeds = [0.4]
+matched_speeds = [0.4]
+warmup = 0.2
+duration = 0.4
 [train]
 terrain = "flat"
 [traverse]
 directions = ["forward"]
 time_limit = 1.0
 heldout_seeds = []
-[select]
-candidates = 1
 """
 
 
@@ -173,15 +177,16 @@ def test_killed_study_resumes_to_the_end(tmp_path, warm_cache, sig, seed):
     out = tmp_path / "study"
     args = ["study", "--config", cfg, "--limbs", "bennett", "--iterations", "1", "--envs", "4", "--robots", "2",
             "--out", out]
-    # at a random stage (build, train, traverse), a random moment after it started
+    # at a random stage (build, pretrain, train, capability, traverse), a random moment after it started
     rng = random.Random(seed)
-    rc, _, err = _kill_at(_linkforge(*args), ": running", rng.randint(1, 3), rng.uniform(0.0, 1.0), sig, env,
+    rc, _, err = _kill_at(_linkforge(*args), ": running", rng.randint(1, 5), rng.uniform(0.0, 1.0), sig, env,
                           tmp_path, stream="stderr")
     if sig == signal.SIGTERM and rc != 0 and "study finished" not in err:
         assert rc == 143, (rc, err)
     r = subprocess.run(_linkforge(*args), capture_output=True, text=True, env=env, cwd=tmp_path, timeout=900)
     assert r.returncode == 0, r.stderr[-2000:]
-    assert (out / "report.md").is_file() and (out / "traverse" / "results.json").is_file()
-    json.loads((out / "traverse" / "results.json").read_text())
-    assert (out / "train" / "bennett" / "checkpoints" / "model_1.pt").is_file()
+    assert (out / "report.md").is_file() and (out / "traverse" / "bennett_seed0" / "results.json").is_file()
+    json.loads((out / "traverse" / "bennett_seed0" / "results.json").read_text())
+    for stage in ("pretrain", "train"):
+        assert (out / stage / "bennett_seed0" / "checkpoints" / "model_1.pt").is_file()
     assert not [q for q in out.rglob("*") if ".linkforge-staging-" in q.name or q.name.endswith(".part")]

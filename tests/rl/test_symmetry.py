@@ -78,7 +78,7 @@ def test_symmetry_trains_through_rsl_rl(robot_cache, tmp_path):
     over = {"train": {"algorithm": {"symmetry_cfg": {"use_data_augmentation": True,
                                                      "data_augmentation_func": AUGMENT}},
                       "num_steps_per_env": 4}}
-    stats = train("bennett", envs=8, iterations=2, out=tmp_path / "run", overrides=over, cache_dir=robot_cache)
+    stats = train(limb="bennett", envs=8, iterations=2, out=tmp_path / "run", overrides=over, cache_dir=robot_cache)
     assert stats["iteration"] == 2 and "loss_symmetry" in stats
 
 
