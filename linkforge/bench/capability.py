@@ -10,9 +10,9 @@ robot is measured for `duration` seconds:
 - COT: the mechanical energy over the window (linkforge.bench.energy's |tau qdot| dt) / (m g distance).
 
 A commanded speed is **tracked** when no robot fell and the mean velocity over the robots is within
-`tolerance` (10%) of it. The **top speed** steps the ladder up from its lowest speed and is the last
-speed tracked before the first one that is not (0 when the lowest is not tracked), so a speed tracked
-only by chance above a failure does not count. The matched speeds (0.4 to 1.0 m/s) are part of the
+`tolerance` (10%) of it. The **top speed** is the highest commanded speed of the ladder that is tracked
+(0 when none is). A policy that overshoots a low command (walks faster than asked) does not track it,
+and that does not cap its top speed. The matched speeds (0.4 to 1.0 m/s) are part of the
 same ladder, so their COT comes from the same robots.
 """
 
@@ -71,8 +71,8 @@ def _tracked(velocity: np.ndarray, fell: np.ndarray, speeds, tolerance: float) -
 
 def top_speed(velocity: np.ndarray, fell: np.ndarray, speeds, tolerance: float) -> np.ndarray:
     """The top speed of (..., R, S) trials (module docstring): (...)."""
-    run = np.cumprod(_tracked(velocity, fell, speeds, tolerance), axis=-1).astype(bool)  # stop at the first miss
-    return np.where(run, np.asarray(speeds, dtype=float), 0.0).max(axis=-1)
+    ok = np.asarray(_tracked(velocity, fell, speeds, tolerance), dtype=bool)
+    return np.where(ok, np.asarray(speeds, dtype=float), 0.0).max(axis=-1)
 
 
 def tracked(velocity: np.ndarray, fell: np.ndarray, speeds, tolerance: float) -> list[bool]:
@@ -141,8 +141,8 @@ def render(doc: dict, policy: str) -> str:
     lines = [f"# Capability test of `{policy}`", "",
              f"Flat ground, {m['robots']} robots per direction and commanded speed, {m['warmup']:g} s warm-up, "
              f"then {m['duration']:g} s measured; tracked: no robot fell and the mean velocity along the command "
-             f"is within {m['tolerance']:.0%} of it; top speed: the ladder stepped up to the first speed not "
-             f"tracked. Simulation seed {m['seed']}, heading gain {m['heading_gain']:g} /s.", ""]
+             f"is within {m['tolerance']:.0%} of it; top speed: the highest speed tracked."
+             f" Simulation seed {m['seed']}, heading gain {m['heading_gain']:g} /s.", ""]
     for d, t in doc["directions"].items():
         lines += [f"## {d}: top speed {t['top_speed']:.1f} m/s", "",
                   "| command (m/s) | mean velocity (m/s) | fell | tracked | COT |", "|---|---|---|---|---|"]

@@ -19,15 +19,16 @@ def _trials(means, fell_at=None, robots=3):
     return v, fell
 
 
-def test_top_speed_steps_up_to_the_first_speed_not_tracked():
+def test_top_speed_is_the_highest_speed_tracked():
     assert top_speed(*_trials([0.41, 0.58, 0.75, 0.95]), SPEEDS, 0.1) == 1.0
-    assert top_speed(*_trials([0.41, 0.58, 0.70, 0.95]), SPEEDS, 0.1) == 0.6  # 0.70 is 12.5% short of 0.8
-    assert top_speed(*_trials([0.41, 0.58, 0.75, 0.95], fell_at=2), SPEEDS, 0.1) == 0.6  # one robot fell at 0.8
-    assert top_speed(*_trials([0.30, 0.58, 0.75, 0.95]), SPEEDS, 0.1) == 0.0  # the lowest is not tracked
+    assert top_speed(*_trials([0.41, 0.58, 0.75, 0.80]), SPEEDS, 0.1) == 0.8  # 0.80 is 20% short of 1.0
+    assert top_speed(*_trials([0.41, 0.58, 0.75, 0.80], fell_at=2), SPEEDS, 0.1) == 0.6  # one robot fell at 0.8
+    assert top_speed(*_trials([0.75, 0.80, 0.85, 0.95]), SPEEDS, 0.1) == 1.0  # overshooting 0.4 and 0.6 caps nothing
+    assert top_speed(*_trials([0.10, 0.20, 0.30, 0.40]), SPEEDS, 0.1) == 0.0  # none is tracked
     assert top_speed(*_trials([0.44, 0.66, 0.88, 1.10]), SPEEDS, 0.1) == 1.0  # over by 10% is tracked too
     v, f = _trials([0.41, 0.58, 0.70, 0.95])
     batch = top_speed(np.stack([v, v * 0]), np.stack([f, f]), SPEEDS, 0.1)  # (B, R, S) -> (B,)
-    assert batch.tolist() == [0.6, 0.0]
+    assert batch.tolist() == [1.0, 0.0]  # 0.70 misses 0.8, 0.95 tracks 1.0
 
 
 def test_the_window_measures_velocity_along_the_command_and_cot():
