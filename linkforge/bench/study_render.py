@@ -16,12 +16,13 @@ HELDOUT_BOUND_PP = 10.0
 
 
 def _stamps(root: Path) -> dict[str, dict]:
-    """Every readable stage stamp of the study, by stage name."""
+    """Every readable stage stamp of the study, by stage name, but the report's own (written after it)."""
     out = {}
     for f in sorted((root / ".stamps").glob("*.json")):
         try:
             d = json.loads(f.read_text())
-            out[d["stage"]] = d
+            if d["stage"] != "report":
+                out[d["stage"]] = d
         except (OSError, ValueError, KeyError):
             continue
     return out
