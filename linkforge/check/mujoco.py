@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from linkforge.check.design_io import load_design
-from linkforge.check.procedure import CLOSURE_BOUND, OPEN_CHAIN_BOUND, check_loop, expected_foot, passive_rows
+from linkforge.check.procedure import CLOSURE_BOUND, check_loop, open_chain_rows, passive_rows
 from linkforge.check.registry import CheckError, register_checker, register_viewer, row
-from linkforge.check.trajectory import DURATION, motor_trajectory
+from linkforge.check.trajectory import DURATION
 from linkforge.errors import LinkforgeError, require
 from linkforge.kinematics.limb import CoaxialLimb
 from linkforge.model.robot import LEGS, hip_points
@@ -105,7 +105,8 @@ def _leg_joints(mujoco, m, leg) -> list[int]:
 
 
 class MujocoLoop:
-    """The MJCF at `path` in MuJoCo, body fixed, as the closed-loop check procedure drives it (a LoopSim)."""
+    """The MJCF at `path` in MuJoCo, body fixed, as the closed-loop check procedure drives it (a LoopSim), or
+    the pseudo-open chain's, as its check poses it (a ChainSim)."""
 
     name = "mujoco"
     count_from = 0
@@ -154,9 +155,21 @@ class MujocoLoop:
         self.mujoco.mj_kinematics(self.m, self.d)  # site positions of the new state (mj_step leaves the old ones)
 
     def motor_angles(self, leg: str) -> np.ndarray:
-        if leg not in self._qadr:
-            self._qadr[leg] = self.probe.qadr(self.motors(leg))
-        return self.d.qpos[self._qadr[leg]]
+        return self.d.qpos[self._adr(self.motors(leg))]
+
+    def _adr(self, joints: tuple[str, ...]) -> np.ndarray:
+        if joints not in self._qadr:
+            self._qadr[joints] = self.probe.qadr(joints)
+        return self._qadr[joints]
+
+    def chain_joints(self, leg: str) -> tuple[str, str, str]:
+        return f"{leg}_hip", f"{leg}_thigh", f"{leg}_knee"
+
+    def set_chain(self, leg: str, q: np.ndarray) -> None:
+        self.d.qpos[self._adr(self.chain_joints(leg))] = q
+
+    def kinematics(self) -> None:
+        self.mujoco.mj_kinematics(self.m, self.d)
 
     def foot_in_base(self, leg: str) -> np.ndarray:
         return self.probe.foot_in_base(self.d, leg)
@@ -192,51 +205,14 @@ def check_closed(build_dir: Path) -> list:
     return check_loop(MujocoLoop(path, design), limb, 4 if design.limb.wheel else 3)
 
 
-def chain_from_mapping(doc: dict, q: np.ndarray) -> np.ndarray:
-    """Chain angles from motor angles with the formulas and constants of mapping.json."""
-    lp = doc["loop"]
-    K, t1h, t2h = lp["K"], lp["theta1_home"], lp["theta2_home"]
-    th1 = t1h + q[..., 2] - q[..., 1]
-    th2 = 2.0 * np.arctan2(K * np.cos(th1 / 2.0), np.sin(th1 / 2.0))
-    knee = np.angle(np.exp(1j * (th2 - t2h)))
-    return np.stack([q[..., 0], q[..., 2], knee], axis=-1)
-
-
 def check_open_chain(build_dir: Path) -> list:
-    mujoco = _mj()
-    base = Path(build_dir) / "open_chain"
-    path = base / "mjcf" / "robot.xml"
+    path = Path(build_dir) / "open_chain" / "mjcf" / "robot.xml"
     if not path.is_file():
         return []
-    doc = json.loads((base / "mapping.json").read_text())
+    doc = json.loads((path.parents[1] / "mapping.json").read_text())
     design, limb = _design(build_dir)
     sim = MujocoLoop(path, design)
-    m, d, probe = sim.m, sim.d, sim.probe
-    # motor angles: the closed-model check trajectory, sampled every 10 ms
-    t = np.arange(0.0, DURATION, 0.01)
-    err = dict.fromkeys(LEGS, 0.0)
-    qs = {}
-    from linkforge.model.open_chain import chain_to_motor
-
-    for leg in LEGS:
-        r = [tuple(m.jnt_range[probe.jid(f"{leg}_{n}")]) for n in ("hip", "thigh", "knee")]
-        ends = chain_to_motor(limb, np.array([[0.0, 0.0, r[2][0]], [0.0, 0.0, r[2][1]]]))
-        dd = ends[:, 2] - ends[:, 1]
-        qs[leg] = motor_trajectory(t, r[0], r[1], r[1], (float(dd.min()), float(dd.max())))
-    adr = {leg: probe.qadr([f"{leg}_hip", f"{leg}_thigh", f"{leg}_knee"]) for leg in LEGS}
-    for k in range(len(t)):
-        for leg in LEGS:
-            d.qpos[adr[leg]] = chain_from_mapping(doc, qs[leg][k])
-        mujoco.mj_kinematics(m, d)
-        for leg, (hip, mirrored) in sim.legs.items():
-            e = probe.foot_in_base(d, leg) - expected_foot(limb, hip, mirrored, qs[leg][k])
-            err[leg] = max(err[leg], float(np.linalg.norm(e)))
-    per_leg = 4 if design.limb.wheel else 3
-    rows = []
-    for leg in LEGS:
-        rows.append(row("mujoco", "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",
-                        note="motor angles through mapping.json, against the closed loop's foot"))
-        rows.append(row("mujoco", "open-chain", leg, "dof", len(_leg_joints(mujoco, m, leg)), per_leg, "", "=="))
+    rows = open_chain_rows(sim, limb, doc, 4 if design.limb.wheel else 3)
     return rows + sim.robot_rows("open-chain", 0.0) + passive_rows(sim, limb, "open-chain")
 
 

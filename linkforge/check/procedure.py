@@ -8,6 +8,11 @@ Body fixed, contacts off, at the simulator's own step:
   passive_drift  max foot displacement over 10 s with gravity off and the motors free, from home, 1 mm
   hold_creep     foot displacement between 2 s and 10 s holding the home pose under gravity, 1 mm
 and the simulator's own whole-robot figures (LoopSim.robot_rows).
+
+The pseudo-open chain's check, also written once (MuJoCo and PyBullet each implement ChainSim), kinematics only:
+  foot_vs_closed max |foot - the closed loop's foot| at the check trajectory's motor angles mapped to chain angles
+                 through open_chain/mapping.json, 1e-6 m
+  dof            the leg's movable joints (3 per leg, 4 with a wheel)
 """
 
 from __future__ import annotations
@@ -74,6 +79,69 @@ class LoopSim(Protocol):
 
     def robot_rows(self, model: str, wall: float) -> list:
         """The simulator's own whole-robot figures; wall: the seconds the trajectory took."""
+
+
+class ChainSim(Protocol):
+    """One simulator holding the pseudo-open chain's robot, base fixed, posed joint by joint (no dynamics)."""
+
+    name: str
+    legs: dict[str, tuple[np.ndarray, bool]]  # leg -> (hip point in the base, mirrored)
+
+    def chain_joints(self, leg: str) -> tuple[str, str, str]:
+        """The leg's hip, thigh and knee joints."""
+
+    def limits(self, joint: str) -> tuple[float, float]: ...
+
+    def set_chain(self, leg: str, q: np.ndarray) -> None:
+        """The leg's (hip, thigh, knee) angles, rad."""
+
+    def kinematics(self) -> None:
+        """Frames brought up to the angles set."""
+
+    def foot_in_base(self, leg: str) -> np.ndarray: ...
+
+    def leg_dof(self, leg: str) -> tuple[int, int]: ...
+
+
+def chain_from_mapping(doc: dict, q: np.ndarray) -> np.ndarray:
+    """Chain angles from motor angles with the formulas and constants of mapping.json."""
+    lp = doc["loop"]
+    K, t1h, t2h = lp["K"], lp["theta1_home"], lp["theta2_home"]
+    th1 = t1h + q[..., 2] - q[..., 1]
+    th2 = 2.0 * np.arctan2(K * np.cos(th1 / 2.0), np.sin(th1 / 2.0))
+    knee = np.angle(np.exp(1j * (th2 - t2h)))
+    return np.stack([q[..., 0], q[..., 2], knee], axis=-1)
+
+
+def open_chain_rows(sim: ChainSim, limb: CoaxialLimb, doc: dict, per_leg: int) -> list:
+    """foot_vs_closed and dof per leg: the check trajectory's motor angles (every 10 ms, over the chain's hip and
+    thigh ranges and the knee's range as a motor difference), each leg posed at their chain angles."""
+    from linkforge.model.open_chain import chain_to_motor
+
+    t = np.arange(0.0, DURATION, 0.01)
+    qs, chain = {}, {}
+    for leg in sim.legs:
+        hip, thigh, knee = sim.chain_joints(leg)
+        lo, hi = sim.limits(knee)
+        ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo], [0.0, 0.0, hi]]))
+        dd = ends[:, 2] - ends[:, 1]
+        qs[leg] = motor_trajectory(t, sim.limits(hip), sim.limits(thigh), sim.limits(thigh),
+                                   (float(dd.min()), float(dd.max())))
+        chain[leg] = chain_from_mapping(doc, qs[leg])
+    err = dict.fromkeys(sim.legs, 0.0)
+    for k in range(len(t)):
+        for leg in sim.legs:
+            sim.set_chain(leg, chain[leg][k])
+        sim.kinematics()
+        for leg, (hip, mirrored) in sim.legs.items():
+            e = sim.foot_in_base(leg) - expected_foot(limb, hip, mirrored, qs[leg][k])
+            err[leg] = max(err[leg], float(np.linalg.norm(e)))
+    rows = []
+    for leg in sim.legs:
+        rows.append(row(sim.name, "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",
+                        note="motor angles through mapping.json, against the closed loop's foot"))
+        rows.append(row(sim.name, "open-chain", leg, "dof", sim.leg_dof(leg)[1], per_leg, "", "=="))
+    return rows
 
 
 def expected_foot(limb: CoaxialLimb, hip_point, mirrored: bool, q) -> np.ndarray:

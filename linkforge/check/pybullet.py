@@ -26,9 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from linkforge.check.design_io import load_design
-from linkforge.check.procedure import OPEN_CHAIN_BOUND, check_loop, expected_foot
+from linkforge.check.procedure import check_loop, open_chain_rows
 from linkforge.check.registry import CheckError, register_checker, register_viewer, row
-from linkforge.check.trajectory import DURATION, motor_trajectory
+from linkforge.check.trajectory import DURATION
 from linkforge.errors import require
 from linkforge.export.pybullet import CLOSURE_SPAN, INSTALL, Loaded, link_pose, load_robot
 from linkforge.export.urdf import rpy_matrix
@@ -186,7 +186,8 @@ def _fixed_session(build_dir: Path, urdf_dir: Path):
 
 class PybulletLoop:
     """The URDF with its sidecar's closures in PyBullet, body fixed, as the closed-loop check procedure drives it
-    (a LoopSim): each reset loads the robot afresh into the client."""
+    (a LoopSim): each reset loads the robot afresh into the client; or the open chain's URDF, as its check poses it
+    (a ChainSim)."""
 
     name = SIM
     dt = DT
@@ -231,6 +232,16 @@ class PybulletLoop:
     def motor_angles(self, leg: str) -> np.ndarray:
         return self.rb.q(self.motors(leg))
 
+    def chain_joints(self, leg: str) -> tuple[str, str, str]:
+        return self.motors(leg)  # the open chain's driven joints: hip, thigh, knee
+
+    def set_chain(self, leg: str, q: np.ndarray) -> None:
+        for name, v in zip(self.chain_joints(leg), q, strict=True):
+            self.p.resetJointState(self.rb.lo.body, self.rb.lo.joints[name], float(v), 0.0, physicsClientId=self.client)
+
+    def kinematics(self) -> None:
+        pass  # resetJointState moves the links at once
+
     def foot_in_base(self, leg: str) -> np.ndarray:
         return self.rb.foot_in_base(leg)
 
@@ -266,39 +277,13 @@ def check_open_chain(build_dir: Path) -> list:
     (< 1e-6 m); 3 movable joints per leg (4 with a wheel). [] when the build has no open-chain URDF."""
     import json
 
-    from linkforge.check.mujoco import chain_from_mapping
-    from linkforge.model.open_chain import chain_to_motor
-
     p = _pb()
     base = Path(build_dir) / "open_chain"
     if not any((base / "urdf").glob("*.closures.json")) or not (base / "mapping.json").is_file():
         return []
     doc = json.loads((base / "mapping.json").read_text())
-    rows = []
     with _fixed_session(build_dir, base / "urdf") as (client, rb, limb, per_leg):
-        t = np.arange(0.0, DURATION, 0.01)
-        err = dict.fromkeys(rb.legs, 0.0)
-        qs, chain = {}, {}
-        for leg, lg in rb.legs.items():
-            hip, thigh, knee = lg["motor_joints"]
-            lo, hi = rb.limits(knee)
-            ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo], [0.0, 0.0, hi]]))
-            dd = ends[:, 2] - ends[:, 1]
-            qs[leg] = motor_trajectory(t, rb.limits(hip), rb.limits(thigh), rb.limits(thigh),
-                                       (float(dd.min()), float(dd.max())))
-            chain[leg] = chain_from_mapping(doc, qs[leg])
-        for k in range(len(t)):
-            for leg, lg in rb.legs.items():
-                for name, v in zip(lg["motor_joints"], chain[leg][k], strict=True):
-                    p.resetJointState(rb.lo.body, rb.lo.joints[name], float(v), 0.0, physicsClientId=client)
-            for leg, lg in rb.legs.items():
-                e = rb.foot_in_base(leg) - expected_foot(limb, lg["hip_point"], lg["mirrored"], qs[leg][k])
-                err[leg] = max(err[leg], float(np.linalg.norm(e)))
-        for leg in rb.legs:
-            rows.append(row(SIM, "open-chain", leg, "foot_vs_closed", err[leg], OPEN_CHAIN_BOUND, "m",
-                            note="motor angles through mapping.json, against the closed loop's foot"))
-            rows.append(row(SIM, "open-chain", leg, "dof", rb.leg_dof(leg)[1], per_leg, "", "=="))
-    return rows
+        return open_chain_rows(PybulletLoop(p, client, base / "urdf", rb), limb, doc, per_leg)
 
 
 @register_checker("pybullet", "PyBullet: URDF + sidecar point constraints driven along the check trajectory")

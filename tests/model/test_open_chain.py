@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from linkforge.check.mujoco import chain_from_mapping
+from linkforge.check.procedure import chain_from_mapping
 from linkforge.kinematics.limb import MIRROR, CoaxialLimb
 from linkforge.model import LEGS
 from linkforge.model import open_chain as oc
