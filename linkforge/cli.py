@@ -320,7 +320,7 @@ def build(type_, a, b, alpha, beta, branch, preset, wheel, motor, toe, coaxial_t
         from linkforge.kinematics.limb import CoaxialLimb
 
         d = d.with_limb(**changes)
-        CoaxialLimb(d.limb).standing_height  # refuse a pose the limb cannot stand in before any meshing
+        _ = CoaxialLimb(d.limb).standing_height  # refuse a pose the limb cannot stand in before any meshing
     if formats is not None:
         _nonempty_list("formats", formats)
         parse_formats(formats)

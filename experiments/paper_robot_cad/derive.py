@@ -115,7 +115,7 @@ def leg_figures(lines: dict, names: dict, toe: np.ndarray, stance_hip: float) ->
     ax = {k: lines[names[k]] for k in ("j1", "j2", "j3", "j4")}
     order = ("j1", "j2", "j3", "j4", "j1")
     lengths, twists, feet = [], [], {}
-    for a, b in zip(order[:-1], order[1:]):
+    for a, b in zip(order[:-1], order[1:], strict=True):
         fa, fb = common_normal(*ax[a], *ax[b])
         lengths.append(float(np.linalg.norm(fb - fa)))
         twists.append(line_angle(ax[a][1], ax[b][1]))
