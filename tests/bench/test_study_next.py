@@ -11,7 +11,6 @@ from linkforge.export.writer import sha256_file
 from tests.conftest import ROOT
 
 STUDY = ROOT / "examples" / "study-next"
-COMMITTED_OUTPUTS = ("checkpoints/", "config.json")  # of a training stage; its build outputs are rebuilt
 
 
 def _cfg():
