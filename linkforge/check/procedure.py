@@ -116,17 +116,11 @@ def chain_from_mapping(doc: dict, q: np.ndarray) -> np.ndarray:
 def open_chain_rows(sim: ChainSim, limb: CoaxialLimb, doc: dict, per_leg: int) -> list:
     """foot_vs_closed and dof per leg: the check trajectory's motor angles (every 10 ms, over the chain's hip and
     thigh ranges and the knee's range as a motor difference), each leg posed at their chain angles."""
-    from linkforge.model.open_chain import chain_to_motor
-
     t = np.arange(0.0, DURATION, 0.01)
     qs, chain = {}, {}
     for leg in sim.legs:
-        hip, thigh, knee = sim.chain_joints(leg)
-        lo, hi = sim.limits(knee)
-        ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo], [0.0, 0.0, hi]]))
-        dd = ends[:, 2] - ends[:, 1]
-        qs[leg] = motor_trajectory(t, sim.limits(hip), sim.limits(thigh), sim.limits(thigh),
-                                   (float(dd.min()), float(dd.max())))
+        hip, thigh, knee = (sim.limits(j) for j in sim.chain_joints(leg))
+        qs[leg] = leg_trajectory(limb, t, hip, thigh, thigh, knee)  # both motors over the thigh's range
         chain[leg] = chain_from_mapping(doc, qs[leg])
     err = dict.fromkeys(sim.legs, 0.0)
     for k in range(len(t)):
@@ -153,16 +147,19 @@ def expected_foot(limb: CoaxialLimb, hip_point, mirrored: bool, q) -> np.ndarray
 def trajectories(sim: LoopSim, limb: CoaxialLimb, t: np.ndarray) -> dict:
     """The check trajectory per leg over the simulator's joint limits: each motor's range, and the loop input's
     range (j2's, in d = qB - qA)."""
+    return {leg: leg_trajectory(limb, t, *(sim.limits(j) for j in sim.motors(leg)), sim.input_limits(leg))
+            for leg in sim.legs}
+
+
+def leg_trajectory(limb: CoaxialLimb, t: np.ndarray, hip, a, b, input_range) -> np.ndarray:
+    """One leg's check trajectory over its motors' ranges (hip, A, B) and the loop input's range (j2's), the
+    latter as the range of d = qB - qA it spans."""
     from linkforge.model.open_chain import chain_to_motor
 
-    out = {}
-    for leg in sim.legs:
-        lo, hi = sim.input_limits(leg)
-        ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo], [0.0, 0.0, hi]]))
-        dd = ends[:, 2] - ends[:, 1]
-        hip, a, b = (sim.limits(j) for j in sim.motors(leg))
-        out[leg] = motor_trajectory(t, hip, a, b, (float(dd.min()), float(dd.max())))
-    return out
+    lo, hi = input_range
+    ends = chain_to_motor(limb, np.array([[0.0, 0.0, lo], [0.0, 0.0, hi]]))
+    dd = ends[:, 2] - ends[:, 1]
+    return motor_trajectory(t, hip, a, b, (float(dd.min()), float(dd.max())))
 
 
 def check_loop(sim: LoopSim, limb: CoaxialLimb, per_leg: int, model: str = "closed") -> list:
