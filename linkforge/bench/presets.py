@@ -50,17 +50,20 @@ PRESETS: dict = {
             "terrain": "rough",  # legged_gym's mixture, the paper's training terrain; held out from the course
             "model": "closed",
             "envs": 512,
-            # the budget of one policy: from scratch on flat ground at the rl config's +-1 m/s commands (a
-            # Bennett policy of this recipe first walks at 150 iterations: benchmarks/train.py), then the
-            # rough fine-tune at the tested command range; K = 3 policies per limb fit the 2 cores in about 2 h
-            "pretrain": {"terrain": "flat", "iterations": 150, "overrides": copy.deepcopy(NARROW_COMMANDS)},
+            # the budget of one policy: from scratch on flat ground at the rl config's +-1 m/s commands (all
+            # nine pre-trainings of the committed study first walk at iterations 100-160: benchmarks/train.py;
+            # 250 leaves 90 past the slowest), then the rough fine-tune at the tested command range
+            "pretrain": {"terrain": "flat", "iterations": 250, "overrides": copy.deepcopy(NARROW_COMMANDS)},
             "iterations": 150,
             "backend": "mujoco",
             "device": "cpu",
             # with pretrain iterations 0: "shipped" fine-tunes examples/policies/<limb>, a path (may contain
             # {limb}) starts from that policy, "" trains from scratch
             "init_from": "shipped",
-            "overrides": copy.deepcopy(WIDE_COMMANDS),
+            # PPO's learning rate, both stages, pinned here so the study's recipe does not move with the rl
+            # config's base (legged.toml's, 1e-3 too): at 5e-4, 6 of 9 flat pre-trainings still stood at 150
+            # iterations; at 1e-3 all nine walk (docs/experiments.md)
+            "overrides": deep_merge(WIDE_COMMANDS, {"train": {"algorithm": {"learning_rate": 1.0e-3}}}),
             "limb": {},  # per-limb overrides, e.g. {"planar": {"rewards": {...}}}
         },
         "capability": copy.deepcopy(capability.DEFAULT),

@@ -1,13 +1,15 @@
 """The committed study (examples/study/, `linkforge study` at its CPU preset on today's robot): its report is
 what its committed results say, it ran today's preset with nothing overridden, each of its K policies per limb
-trained on its own seed through the whole recipe, none was chosen for the verdicts, and they walk today's
-robot."""
+trained on its own seed through the whole recipe, none was chosen for the verdicts, every stage it holds a stamp
+for has the committed files that stamp names (so `linkforge study --out examples/study` resumes it, skipping
+them), and its policies walk today's robot."""
 
 import json
 
 import numpy as np
 import pytest
 
+from linkforge.export.writer import sha256_file
 from linkforge.terrain.course import CourseSpec
 from tests.conftest import ROOT
 
@@ -50,11 +52,51 @@ def test_each_policy_trained_on_its_own_seed_through_the_whole_recipe():
             assert {r["summary"]["robots"] for r in runs.values()} == {cfg["traverse"]["robots"]}
 
 
+def test_every_stamped_stage_is_committed_as_its_stamp_says():
+    """The robots' builds are not committed (a rerun rebuilds them in seconds); every other stage's files are."""
+    stamps = [json.loads(p.read_text()) for p in sorted((STUDY / ".stamps").glob("*.json"))]
+    stamps = [s for s in stamps if not s["stage"].startswith("build/")]
+    assert {s["stage"].split("/")[0] for s in stamps} >= {"pretrain", "train", "capability", "traverse"}
+    for s in stamps:
+        for rel, digest in s["files"].items():
+            assert sha256_file(STUDY / rel) == digest, rel
+
+
+def test_every_committed_training_is_finished():
+    cfg = _cfg()
+    for stage, its in (("pretrain", cfg["train"]["pretrain"]["iterations"]), ("train", cfg["train"]["iterations"])):
+        for run in sorted((STUDY / stage).glob("*_seed*")):
+            ckpts = sorted(p.name for p in (run / "checkpoints").glob("model_*.pt"))
+            assert ckpts == [f"model_{its}.pt"], run
+
+
+@pytest.mark.parametrize("policy", ["bennett_seed0", "spherical_seed0"])
+def test_the_pre_trained_policies_walk_on_flat_ground(policy):
+    """benchmarks/train.py's walking criterion (the seed-0 policies walk from iteration 120 and 150 of 250)."""
+    import torch
+
+    from linkforge.rl.evaluate import evaluate
+    from linkforge.rl.policy import actor_from_checkpoint, make_eval_env
+
+    its = _cfg()["train"]["pretrain"]["iterations"]
+    d = torch.load(STUDY / "pretrain" / policy / "checkpoints" / f"model_{its}.pt", map_location="cpu",
+                   weights_only=False)
+    env = make_eval_env(d["env_cfg"], num_envs=4, command=(0.8, 0.0, 0.0))
+    net = actor_from_checkpoint(d).as_jit()
+
+    def act(obs):
+        with torch.inference_mode():
+            return net(obs["policy"])
+
+    r = evaluate(act, env, seconds=3.0, warmup_s=1.0)
+    assert r["fall_fraction"] == 0.0 and r["mean_forward_speed"] >= 0.6, r
+
+
 @pytest.mark.parametrize("limb", LIMBS)
 def test_the_study_policies_run_on_todays_robot(limb, bench_cache):
-    """Each limb's first policy is rebuilt from its run on today's robot and runs on it (most of the committed
-    policies do not cross the course: the report says which and by how much); Bennett's first, which completes
-    80% forward, walks the course's first metres."""
+    """Each limb's first policy is rebuilt from its run on today's robot and runs on it (the spherical
+    policies do not cross the course: the report says so); Bennett's and planar's first, which complete
+    90% and 100% of it forward, walk its first metres."""
     from linkforge.bench.rollout import run_course
 
     raw = run_course(STUDY / "train" / f"{limb}_seed0", limb=limb, spec=CourseSpec(), direction="forward", robots=2,
@@ -62,5 +104,5 @@ def test_the_study_policies_run_on_todays_robot(limb, bench_cache):
     assert raw["model_matches_policy"] is not False
     gained = np.asarray(raw["pos"])[-1, :, 0] - float(raw["start_xy"][0])
     assert np.isfinite(gained).all()
-    if limb == "bennett":
+    if limb in ("bennett", "planar"):
         assert (gained > 1.5).all(), gained  # 1 m/s for 4 s, the first 2 s accelerating
