@@ -53,7 +53,7 @@ demo: install  ## build the paper's Bennett robot (alpha 30 deg) into build/
 	$(BIN)/linkforge build --type bennett --alpha 30 --out build --force
 
 test: install  ## run the whole test suite
-	$(BIN)/python -m pytest -q -n auto --dist loadgroup
+	$(BIN)/python -m pytest -q -n auto
 
 # Regenerate the lock from pyproject's ranges, hashes included. uv keeps every pin of the committed lock that the ranges
 # still allow (a new dependency adds its own pins and moves nothing else); `make lock UPGRADE=1` takes the newest

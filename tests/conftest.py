@@ -25,19 +25,3 @@ def sigint_default() -> None:
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_DFL)
-
-
-# Modules whose module-scoped fixtures are expensive (a local Ray and a two-design sweep): their tests run on one
-# xdist worker (`--dist loadgroup`, as `make test` runs the suite), so the fixture is built once, not once per worker.
-_ONE_WORKER_MODULES = ("tests/sweep/test_sweep.py",)
-
-
-def pytest_collection_modifyitems(config, items):
-    """The slow tests first, in their collected order: the two workers then finish together, instead of one running a
-    long test at the end while the other waits."""
-    import pytest
-
-    for item in items:
-        if item.nodeid.split("::")[0] in _ONE_WORKER_MODULES:
-            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
-    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
