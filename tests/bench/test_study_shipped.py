@@ -73,23 +73,15 @@ def test_every_committed_training_is_finished():
 @pytest.mark.parametrize("policy", ["bennett_seed0", "spherical_seed0"])
 def test_the_pre_trained_policies_walk_on_flat_ground(policy):
     """benchmarks/train.py's walking criterion (the seed-0 policies walk from iteration 120 and 150 of 250)."""
-    import torch
-
-    from linkforge.rl.evaluate import evaluate
-    from linkforge.rl.policy import actor_from_checkpoint, make_eval_env
+    from linkforge.sweep.metrics import WalkCheck
 
     its = _cfg()["train"]["pretrain"]["iterations"]
-    d = torch.load(STUDY / "pretrain" / policy / "checkpoints" / f"model_{its}.pt", map_location="cpu",
-                   weights_only=False)
-    env = make_eval_env(d["env_cfg"], num_envs=4, command=(0.8, 0.0, 0.0))
-    net = actor_from_checkpoint(d).as_jit()
-
-    def act(obs):
-        with torch.inference_mode():
-            return net(obs["policy"])
-
-    r = evaluate(act, env, seconds=3.0, warmup_s=1.0)
-    assert r["fall_fraction"] == 0.0 and r["mean_forward_speed"] >= 0.6, r
+    check = WalkCheck({"robots": 4, "speed": 0.8, "seconds": 3.0, "warmup": 1.0, "target": 0.6, "max_falls": 0.05})
+    try:
+        r = check(STUDY / "pretrain" / policy / "checkpoints" / f"model_{its}.pt")
+    finally:
+        check.close()
+    assert r["fall_fraction"] == 0.0 and r["forward_speed"] >= 0.6, r
 
 
 @pytest.mark.parametrize("limb", LIMBS)
