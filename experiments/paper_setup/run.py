@@ -3,8 +3,12 @@ set-up's choices alone (linkforge/bench/configs/paper-repository*.toml), one stu
 
     .venv/bin/python experiments/paper_setup/run.py --print          # the commands, nothing run
     .venv/bin/python experiments/paper_setup/run.py [--preset gpu] [--only paper-repository] [--out studies/paper_setup]
+    .venv/bin/python experiments/paper_setup/run.py --out examples/paper_setup --report --controlled examples/study
 
 Each study resumes where it stopped (linkforge study's stages), so the script can be rerun after an interruption.
+--report runs nothing: it writes <out>/report.md, the claims of every study found under <out> side by side
+(linkforge.bench.paper_compare), the controlled one from --controlled where given (a CPU-preset study of all
+three limbs serves: its Bennett and planar policies are the ones the `controlled` study trains).
 """
 
 from __future__ import annotations
@@ -31,7 +35,11 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=Path("studies/paper_setup"))
     ap.add_argument("--only", action="append", choices=sorted(studies()), help="only these studies (repeatable)")
     ap.add_argument("--print", action="store_true", help="print the commands and run nothing")
+    ap.add_argument("--report", action="store_true", help="write <out>/report.md from the studies there, run nothing")
+    ap.add_argument("--controlled", type=Path, help="the controlled study's folder (default: <out>/controlled)")
     a = ap.parse_args(argv)
+    if a.report:
+        return report(a.out, a.controlled)
     for name, opts in studies().items():
         if a.only and name not in a.only:
             continue
@@ -39,6 +47,24 @@ def main(argv=None) -> int:
         print(shlex.join(cmd), flush=True)
         if not a.print and subprocess.run(cmd).returncode != 0:
             return 1
+    return 0
+
+
+def report(out: Path, controlled: Path | None) -> int:
+    from linkforge.bench.errors import BenchError
+    from linkforge.bench.paper_compare import CONTROLLED, render
+    from linkforge.rl.checkpoints import atomic_write_text
+
+    found = {name: out / name for name in studies() if (out / name / "study.json").is_file()}
+    if controlled is not None:
+        found = {CONTROLLED: controlled, **{k: v for k, v in found.items() if k != CONTROLLED}}
+    try:
+        text = render(found, out)
+    except BenchError as exc:
+        print(f"linkforge: {exc}", file=sys.stderr)
+        return 2
+    atomic_write_text(out / "report.md", text)
+    print(out / "report.md")
     return 0
 
 

@@ -98,6 +98,11 @@ def _pair(r: StudyResults, key: str, a, b, stat=robot_mean) -> tuple[Interval, I
     return (limb_interval(a, f"{key}/a", **kw), limb_interval(b, f"{key}/b", **kw), difference(a, b, key, **kw))
 
 
+def strength(verdict: str) -> int:
+    """A verdict's rank: not measured < not reproduced < direction only < reproduced."""
+    return -1 if verdict == UNMEASURED else _STRENGTH[verdict]
+
+
 def _weakest(verdicts: list[str]) -> str:
     return min(verdicts, key=_STRENGTH.__getitem__) if verdicts else UNMEASURED
 

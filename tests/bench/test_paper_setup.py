@@ -135,3 +135,26 @@ def test_the_study_runs_under_the_repository_set_up(tmp_path):
     assert not (out / "train" / "spherical_seed0").exists()
     report = (out / "report.md").read_text()
     assert "## The paper's claims" in report and "bennett 2, planar 2" in report
+    # the comparison report reads the folder as a study of Bennett and planar: the seven claims, the set-up's column
+    from linkforge.bench.paper_compare import CONTROLLED, render
+
+    cmp = render({CONTROLLED: out, "paper-repository": out}, tmp_path / "cmp")
+    assert cmp.count("\n| ") == 1 + 7 and "`paper-repository` (`../study/report.md`)" in cmp
+    assert "No claim appears under `paper-repository`" in cmp  # the same folder twice: nothing appears
+
+
+def test_a_claim_appears_when_the_set_up_shows_it_and_the_controlled_study_does_not(tmp_path):
+    from linkforge.bench.claims import DIRECTION, NOT, REPRODUCED, UNMEASURED, Verdict
+    from linkforge.bench.paper_compare import appearing, render
+
+    def vs(*verdicts):
+        return [Verdict(k, k, "", verdict=v) for k, v in zip("abcde", verdicts, strict=True)]
+
+    ctrl = vs(NOT, DIRECTION, REPRODUCED, UNMEASURED, NOT)
+    setup = vs(REPRODUCED, REPRODUCED, REPRODUCED, DIRECTION, NOT)
+    assert appearing(ctrl, setup) == ["a", "b", "d"]  # stronger and shown; equal (c) and not shown (e) do not
+    assert appearing(setup, ctrl) == []
+    with pytest.raises(BenchError, match="needs the 'controlled' and 'paper-repository' studies"):
+        render({"paper-repository": tmp_path}, tmp_path)
+    with pytest.raises(BenchError, match="is not a study folder: it has no study.json"):
+        render({"controlled": tmp_path, "paper-repository": tmp_path}, tmp_path)
