@@ -62,11 +62,12 @@ def bench():
 @click.option("--out", type=click.Path(path_type=Path), default=Path("bench/traverse"), show_default=True,
               help="Output directory (written atomically).")
 @click.option("--force", is_flag=True, help="Replace an existing output directory.")
+@click.option("--plots/--no-plots", default=True, show_default=True, help="Write the three figures.")
 def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, stall_time, command_speed, heading_gain,
-             device, out, force):
+             device, out, force, plots):
     """The paper's traverse course: flat, flat, slope, rough slope (4 x 6 m), commanded 1 m/s.
 
-    Writes results.json, results.csv, trajectories.png, speed.png, cot.png and report.md.
+    Writes results.json, results.csv, trajectories.png, speed.png, cot.png (not with --no-plots) and report.md.
 
     \b
     Example:
@@ -92,7 +93,7 @@ def traverse(limbs, policies, robots, direction, seed, course_seed, time_limit, 
                        directions=parse_directions(direction), seed=seed, course_seed=course_seed, out=out,
                        time_limit=time_limit,
                        command_speed=command_speed, force=force, device=device, command_line=_command_line(out),
-                       progress=_say, stall_time=stall_time, heading_gain=heading_gain)
+                       progress=_say, stall_time=stall_time, heading_gain=heading_gain, plots=plots)
     _summary(res, out)
 
 
@@ -222,7 +223,9 @@ def study(preset, config_path, limbs, iterations, envs, robots, seed, device, jo
 
 def check_study_toml(path: Path, preset: str) -> None:
     """A study TOML: known keys (nearest valid one named) with values of the preset's types."""
+    from linkforge.bench.presets import OPTIONAL
     from linkforge.bench.study import PRESETS
+    from linkforge.dicts import deep_merge
     from linkforge.inputs import check_schema, read_toml
     from linkforge.rl.config import check_config_doc
 
@@ -231,7 +234,7 @@ def check_study_toml(path: Path, preset: str) -> None:
     from linkforge.bench.errors import BenchError
 
     try:
-        tmpl = copy.deepcopy(PRESETS.get(preset, PRESETS["cpu"]))
+        tmpl = deep_merge(copy.deepcopy(PRESETS.get(preset, PRESETS["cpu"])), OPTIONAL)
         tmpl["train"]["overrides"], tmpl["train"]["limb"] = {}, {}
         check_schema(doc, tmpl, open_keys=("train.overrides", "train.limb"), error=BenchError)
         check_config_doc((doc.get("train") or {}).get("overrides") or {})

@@ -9,7 +9,8 @@ Keys every preset has:
                       then `iterations` on `terrain` starting from that policy's own pre-trained weights;
                       `overrides` (any linkforge.rl config section, every limb and both stages), `limb`
   capability          flat-ground tests per policy (linkforge.bench.capability): top speed and COT at matched speeds
-  traverse            the course per policy (30 robots, both directions) and its held-out course seeds
+  traverse            the course per policy (30 robots, both directions) and its held-out course seeds;
+                      `plots = false` leaves out each benchmark's figures (not an input: no stage reruns for it)
   select              (enabled) the best-of-K policy on validation courses, exported; never used for a verdict
   bootstrap           draws and RNG seed of the two-level bootstrap behind every interval of the report
   wheel               (enabled) the wheel-leg robot's training and benchmark
@@ -30,6 +31,9 @@ from linkforge.terrain.course import COURSE_SEED
 # config's default is +-1 m/s, where every limb tracks the course's 1 m/s)
 WIDE_COMMANDS = {"commands": {"lin_vel_x": [-2.0, 2.0], "lin_vel_y": [-2.0, 2.0]}}
 NARROW_COMMANDS = {"commands": {"lin_vel_x": [-1.0, 1.0], "lin_vel_y": [-1.0, 1.0]}}
+# keys a study TOML may set that the presets leave out (their defaults below), so that a study's config and its
+# stages' inputs stay as they were where they are not set
+OPTIONAL = {"traverse": {"plots": True}}
 TRAVERSE = {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0, "stall_time": 20.0,
             "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN, "heldout_seeds": [1, 2]}
 # validation surfaces for the best-of-K export: the course's layout with rough surfaces neither the
@@ -191,6 +195,8 @@ def _validate_traverse(tv: dict) -> None:
             and len(set(hs)) == len(hs) and cs not in hs):
         raise BenchError(f"traverse heldout_seeds = {hs!r} is invalid: it must list distinct integers >= 0 "
                          f"other than the course seed {cs!r}")
+    if not isinstance(tv.get("plots", True), bool):
+        raise BenchError(f"traverse plots = {tv['plots']!r} is invalid: it must be true or false")
     hg = tv.get("heading_gain", HEADING_GAIN)
     if not (isinstance(hg, (int, float)) and not isinstance(hg, bool) and 0 < hg <= 20):
         raise BenchError(f"traverse heading_gain = {hg!r} is invalid: it must lie in (0, 20] /s")

@@ -42,7 +42,8 @@ def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict
                                out=root / folder / f"{p.name}_course{v}", time_limit=float(tv["time_limit"]),
                                command_speed=float(tv["speed"]), stall_time=float(tv.get("stall_time", 20.0)),
                                course_seed=int(v), heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
-                               force=True, command_line="linkforge study (select)", cache_dir=root / "cache")
+                               force=True, command_line="linkforge study (select)", cache_dir=root / "cache",
+                               plots=bool(cfg["traverse"].get("plots", True)))
             done[str(v)] = {d: res["runs"][f"{limb}/{d}"]["summary"]["completed"] for d in tv["directions"]}
         cands.append({"policy": p.name, "training_seed": p.seed, "checkpoint": policy_checkpoint(cfg, p),
                       "completed": done, "total": sum(n for per in done.values() for n in per.values())})

@@ -62,6 +62,7 @@ def traverse_stage(root: Path, cfg: dict, p: Policy, course_seed: int | None = N
     if held_out:
         tv["course_seed"] = int(course_seed)
     tv.pop("heldout_seeds", None)  # the seed list is not an input of one benchmark
+    plots = bool(tv.pop("plots", True))  # nor whether its figures are drawn
     folder = f"traverse_seed{course_seed}/{p.name}" if held_out else f"traverse/{p.name}"
     ckpt = policy_checkpoint(cfg, p)
 
@@ -84,7 +85,7 @@ def traverse_stage(root: Path, cfg: dict, p: Policy, course_seed: int | None = N
                      time_limit=float(tv["time_limit"]), command_speed=float(tv["speed"]),
                      stall_time=float(tv.get("stall_time", 20.0)), course_seed=int(tv.get("course_seed", COURSE_SEED)),
                      heading_gain=float(tv.get("heading_gain", HEADING_GAIN)), force=True,
-                     command_line=cfg.get("_command_line", "linkforge study"), cache_dir=root / "cache")
+                     command_line=cfg.get("_command_line", "linkforge study"), cache_dir=root / "cache", plots=plots)
 
     name = f"traverse/seed{course_seed}/{p.name}" if held_out else folder
     return Stage(name, inputs, [f"{folder}/results.json", f"{folder}/report.md"], run)

@@ -103,8 +103,9 @@ def course_doc(spec: CourseSpec) -> dict:
     }
 
 
-def write_outputs(results: dict, tmp: Path) -> list[str]:
-    """results.json, results.csv, the plots and report.md into tmp; returns the file names."""
+def write_outputs(results: dict, tmp: Path, plots: bool = True) -> list[str]:
+    """results.json, results.csv, the plots (unless plots is False) and report.md into tmp; returns the file
+    names."""
     from linkforge.bench.plots import write_plots
     from linkforge.bench.report import render
 
@@ -114,9 +115,9 @@ def write_outputs(results: dict, tmp: Path) -> list[str]:
     w.writeheader()
     w.writerows(csv_rows(results))
     (tmp / "results.csv").write_text(buf.getvalue())
-    plots = [p.name for p in write_plots(results, tmp)]
-    (tmp / "report.md").write_text(render(results, plots))
-    return ["results.json", "results.csv", *plots, "report.md"]
+    names = [p.name for p in write_plots(results, tmp)] if plots else []
+    (tmp / "report.md").write_text(render(results, names))
+    return ["results.json", "results.csv", *names, "report.md"]
 
 
 def run_traverse(
@@ -137,8 +138,11 @@ def run_traverse(
     cache_dir: Path | None = None,
     stall_time: float = 20.0,
     heading_gain: float = HEADING_GAIN,
+    plots: bool = True,
 ) -> dict:
     """Run the benchmark and write its outputs into `out`; returns the results document.
+
+    plots: also write trajectories.png, speed.png and cot.png (the figures alone; results and report are the same).
 
     seed: the simulation's (observation noise); course_seed: the course's rough surface (default
     COURSE_SEED, the committed course; a `spec` carries its own and then course_seed must be None or agree).
@@ -189,7 +193,7 @@ def run_traverse(
         "runs": runs,
     }
     with atomic_output_dir(out, force=force) as tmp:
-        write_outputs(results, tmp)
+        write_outputs(results, tmp, plots)
     return results
 
 

@@ -119,7 +119,7 @@ def test_the_study_runs_under_the_repository_set_up(tmp_path):
     from linkforge.cli import cli
 
     tiny = tmp_path / "paper-tiny.toml"
-    tiny.write_text(TINY_TOP + config_path().read_text() + TINY_TABLES)
+    tiny.write_text(TINY_TOP + config_path().read_text() + TINY_TABLES.replace("[traverse]\n", "[traverse]\nplots = false\n"))
     out = tmp_path / "study"
     res = CliRunner().invoke(cli, ["study", "--config", str(tiny), "--iterations", "1", "--envs", "4",
                                    "--robots", "2", "--out", str(out)])

@@ -65,6 +65,7 @@ def test_the_study_trains_k_policies_tests_each_and_resumes_from_a_copied_folder
         assert len(cap["directions"]["forward"]["velocity"]) == 2  # robots x speeds
         trav = json.loads((out / f"traverse/{p}/results.json").read_text())
         assert set(trav["runs"]) == {f"{p.split('_')[0]}/forward", f"{p.split('_')[0]}/sideways"}
+        assert {f.name for f in (out / f"traverse/{p}").glob("*.png")} == {"trajectories.png", "speed.png", "cot.png"}
     report = (out / "report.md").read_text()
     for part in ("## The paper's claims", "## Completion across policies", "## Figures across policies",
                  "## COT at matched speeds", "## Per policy", "## Held-out course seeds", "## Training"):
@@ -126,6 +127,7 @@ def test_config_refusals(tmp_path):
                       ("wheel terrain", "[wheel]\nterrain = \"wheel-tile\"\n"), ("course_seed", "[traverse]\ncourse_seed = -2\n"),
                       ("heldout_seeds", "[traverse]\nheldout_seeds = [0]\n"), ("heldout_seeds", "[traverse]\nheldout_seeds = [1, 1]\n"),
                       ("heading_gain", "[traverse]\nheading_gain = 0\n"), ("heading_gain", "[traverse]\nheading_gain = true\n"),
+                      ("traverse plots = 1", "[traverse]\nplots = 1\n"),
                       ("policies = 0", "policies = 0\n"), ("pretrain iterations = -1", "[train.pretrain]\niterations = -1\n"),
                       ("pretrain terrain", "[train.pretrain]\nterrain = \"course\"\n"),
                       ("capability speeds", "[capability]\nspeeds = [0.4, 2.5]\n"),
@@ -148,8 +150,10 @@ warmup = 0.0
 duration = 0.2
 """
 
+# the tests below read no figure, so their benchmarks draw none (the K-policy study above draws and checks them)
 GPU_TINY = QUICK_CAPABILITY + """
 [traverse]
+plots = false
 directions = ["forward"]
 time_limit = 0.5
 [select]
@@ -208,6 +212,7 @@ policies = 1
 iterations = 0
 """ + QUICK_CAPABILITY + """
 [traverse]
+plots = false
 directions = ["forward"]
 time_limit = 1.0
 heldout_seeds = []

@@ -70,7 +70,7 @@ def test_course_seed_option_builds_another_surface_and_says_so(tmp_path, tiny_po
     out = tmp_path / "s7"
     p = subprocess.run([sys.executable, "-m", "linkforge.cli", "bench", "traverse", "--limbs", "bennett", "--policy",
                         f"bennett={tiny_policy}", "--robots", "1", "--direction", "forward", "--time-limit", "0.2",
-                        "--course-seed", "7", "--out", str(out)], capture_output=True, text=True, cwd=ROOT,
+                        "--course-seed", "7", "--no-plots", "--out", str(out)], capture_output=True, text=True, cwd=ROOT,
                        timeout=300, env={**os.environ, "LINKFORGE_CACHE": str(bench_cache)})
     assert p.returncode == 0, p.stderr
     doc = json.loads((out / "results.json").read_text())
@@ -78,3 +78,5 @@ def test_course_seed_option_builds_another_surface_and_says_so(tmp_path, tiny_po
     assert doc["course"]["heights_sha256"] == heights_sha256(build_course(CourseSpec(seed=7)))
     assert doc["course"]["heights_sha256"] != heights_sha256(build_course())
     assert "simulation seed 0, course seed 7 " in (out / "report.md").read_text()
+    # --no-plots: the same results and report, no figures
+    assert {f.name for f in out.iterdir()} == {"results.json", "results.csv", "report.md"}

@@ -161,6 +161,7 @@ duration = 0.4
 [train]
 terrain = "flat"
 [traverse]
+plots = false
 directions = ["forward"]
 time_limit = 1.0
 heldout_seeds = []
