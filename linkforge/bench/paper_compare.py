@@ -12,17 +12,21 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
+from linkforge.bench.capability import top_speed
 from linkforge.bench.claims import DIRECTION, REPRODUCED, UNMEASURED, Verdict, judge, strength
 from linkforge.bench.errors import BenchError
 from linkforge.bench.paper_setup import CHOICES, LIMBS, NAME
+from linkforge.bench.policy_results import StudyResults
 from linkforge.paths import shown
 
 CONTROLLED = "controlled"
 SHOWN = (REPRODUCED, DIRECTION)
 
 
-def study_verdicts(root: Path, limbs=LIMBS) -> list[Verdict]:
-    """The claims' verdicts of a study folder, over its policies of `limbs` only."""
+def study_results(root: Path, limbs=LIMBS) -> StudyResults:
+    """A study folder's per-policy results, its policies of `limbs` only."""
     from linkforge.bench.policy_report import load_results
 
     f = Path(root) / "study.json"
@@ -33,7 +37,24 @@ def study_verdicts(root: Path, limbs=LIMBS) -> list[Verdict]:
         cfg = {**cfg, "limbs": [lb for lb in cfg["limbs"] if lb in limbs]}
     except (ValueError, KeyError, TypeError) as exc:
         raise BenchError(f"{str(f)!r} is not a study's config: {exc}") from None
-    return judge(load_results(Path(root), cfg))
+    return load_results(Path(root), cfg)
+
+
+def study_verdicts(root: Path, limbs=LIMBS) -> list[Verdict]:
+    """The claims' verdicts of a study folder, over its policies of `limbs` only."""
+    return judge(study_results(root, limbs))
+
+
+def walking_rows(name: str, res: StudyResults) -> list[str]:
+    """Per limb: each policy's forward top speed on flat ground and forward completion of the course (a claim
+    about a limb whose policies do not walk says nothing about its morphology)."""
+    rows = []
+    for limb in res.policies:
+        tops = [float(top_speed(t.velocity, t.fell, t.speeds, t.tolerance)) for t in res.speed(limb, "forward")]
+        done = [float(np.mean(r.completed)) for r in res.course(limb, "forward")]
+        rows.append(f"| {name} | {limb} | {', '.join(f'{x:.1f}' for x in tops) or 'n/a'} | "
+                    f"{', '.join(f'{100 * x:.0f}%' for x in done) or 'n/a'} |")
+    return rows
 
 
 def appearing(controlled: list[Verdict], setup: list[Verdict]) -> list[str]:
@@ -54,7 +75,8 @@ def render(studies: dict[str, Path], out: Path) -> str:
     each named in the text relative to `out`, the folder the report is written in."""
     if CONTROLLED not in studies or NAME not in studies:
         raise BenchError(f"the comparison needs the {CONTROLLED!r} and {NAME!r} studies; have {', '.join(studies)}")
-    verdicts = {name: study_verdicts(root) for name, root in studies.items()}
+    results = {name: study_results(root) for name, root in studies.items()}
+    verdicts = {name: judge(res) for name, res in results.items()}
     ctrl, setup = verdicts[CONTROLLED], verdicts[NAME]
     lines = ["# The paper's claims under the repository's set-up", "",
              "Bennett and planar policies only (the repository has no spherical model). Studies: "
@@ -62,11 +84,19 @@ def render(studies: dict[str, Path], out: Path) -> str:
              "Each verdict and its figures are the study report's own (policy-level, two-level bootstrap).", "",
              f"| claim | paper | {CONTROLLED} | {NAME} |", "|---|---|---|---|"]
     lines += [f"| {c.claim} | {c.paper} | {_cell(c)} | {_cell(s)} |" for c, s in zip(ctrl, setup, strict=True)]
+    lines += ["", "## Which policies walk", "",
+              "Per policy: the top speed forward on flat ground (m/s, the capability test; 0: not even its lowest "
+              "speed tracked) and the share of its robots that complete the course forward.", "",
+              "| study | limb | top speed forward, per policy | course completed forward, per policy |",
+              "|---|---|---|---|"]
+    for name, res in results.items():
+        lines += walking_rows(name, res)
     shows = appearing(ctrl, setup)
     lines += ["", "## One choice at a time", ""]
     if not shows:
         lines += [f"No claim appears under `{NAME}` that does not under `{CONTROLLED}`, so no single choice is "
-                  "tested for one.", ""]
+                  "tested for one. Where a limb's policies do not walk under a set-up (above), that set-up's verdicts "
+                  "on the limb say what this training made of it, not what its morphology can do.", ""]
         return "\n".join(lines) + "\n"
     by_key = {name: {v.key: v for v in vs} for name, vs in verdicts.items()}
     lines += [f"Every claim that appears under `{NAME}` and not under `{CONTROLLED}`, with the verdict of each of "
