@@ -139,7 +139,7 @@ def test_the_study_runs_under_the_repository_set_up(tmp_path):
     from linkforge.bench.paper_compare import CONTROLLED, render
 
     cmp = render({CONTROLLED: out, "paper-repository": out}, tmp_path / "cmp")
-    assert cmp.count("\n| ") == 1 + 7 and "`paper-repository` (`../study/report.md`)" in cmp
+    assert cmp.split("## Which policies walk")[0].count("\n| ") == 1 + 7 and "`paper-repository` (`../study/report.md`)" in cmp
     assert "No claim appears under `paper-repository`" in cmp  # the same folder twice: nothing appears
 
 

@@ -180,12 +180,14 @@ def test_no_node_fits_a_trial_refused_before_anything_is_written(tmp_path):
 
 
 @pytest.mark.slow
-def test_a_terminated_sweep_resumes(tmp_path):
-    # the driver is a CLI process of its own (its own Ray); the rerun joins this module's
+def test_a_terminated_sweep_resumes(tmp_path, local_ray):
+    # the driver is a CLI process of its own, joining this module's Ray by its address (as a cluster's driver
+    # does); the rerun is this process
     cfg_file = tiny_config(tmp_path, iterations=12, every=4, target=2.0)
     out = tmp_path / "s"
+    address = local_ray.get_runtime_context().gcs_address
     p = subprocess.Popen([sys.executable, "-m", "linkforge.cli", "sweep", "--config", str(cfg_file), "--out", str(out),
-                          "--cpus", "1", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                          "--address", address, "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 180
     while time.time() < deadline and p.poll() is None and not list(out.glob("trials/*/run/checkpoints/model_4.pt")):
         time.sleep(0.2)
