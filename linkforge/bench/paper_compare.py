@@ -40,11 +40,6 @@ def study_results(root: Path, limbs=LIMBS) -> StudyResults:
     return load_results(Path(root), cfg)
 
 
-def study_verdicts(root: Path, limbs=LIMBS) -> list[Verdict]:
-    """The claims' verdicts of a study folder, over its policies of `limbs` only."""
-    return judge(study_results(root, limbs))
-
-
 def walking_rows(name: str, res: StudyResults) -> list[str]:
     """Per limb: each policy's forward top speed on flat ground and forward completion of the course (a claim
     about a limb whose policies do not walk says nothing about its morphology)."""

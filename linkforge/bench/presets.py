@@ -34,6 +34,12 @@ NARROW_COMMANDS = {"commands": {"lin_vel_x": [-1.0, 1.0], "lin_vel_y": [-1.0, 1.
 # keys a study TOML may set that the presets leave out (their defaults below), so that a study's config and its
 # stages' inputs stay as they were where they are not set
 OPTIONAL = {"traverse": {"plots": True}}
+
+
+def traverse_plots(tv: dict) -> bool:
+    """Whether a study's course benchmarks draw their figures (`traverse.plots`, OPTIONAL's default)."""
+    return bool(tv.get("plots", OPTIONAL["traverse"]["plots"]))
+
 TRAVERSE = {"robots": 30, "directions": ["forward", "sideways"], "time_limit": 60.0, "speed": 1.0, "stall_time": 20.0,
             "course_seed": COURSE_SEED, "heading_gain": HEADING_GAIN, "heldout_seeds": [1, 2]}
 # validation surfaces for the best-of-K export: the course's layout with rough surfaces neither the
@@ -195,7 +201,7 @@ def _validate_traverse(tv: dict) -> None:
             and len(set(hs)) == len(hs) and cs not in hs):
         raise BenchError(f"traverse heldout_seeds = {hs!r} is invalid: it must list distinct integers >= 0 "
                          f"other than the course seed {cs!r}")
-    if not isinstance(tv.get("plots", True), bool):
+    if not isinstance(tv.get("plots", OPTIONAL["traverse"]["plots"]), bool):
         raise BenchError(f"traverse plots = {tv['plots']!r} is invalid: it must be true or false")
     hg = tv.get("heading_gain", HEADING_GAIN)
     if not (isinstance(hg, (int, float)) and not isinstance(hg, bool) and 0 < hg <= 20):

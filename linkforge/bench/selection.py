@@ -28,6 +28,7 @@ def choose(scores: list[int]) -> int:
 
 def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict]:
     """Every policy of the limb on every validation course: its completions per course and direction."""
+    from linkforge.bench.presets import traverse_plots
     from linkforge.bench.steering import HEADING_GAIN
     from linkforge.bench.training_stages import policies_of, policy_checkpoint
     from linkforge.bench.traverse import run_traverse
@@ -43,7 +44,7 @@ def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict
                                command_speed=float(tv["speed"]), stall_time=float(tv.get("stall_time", 20.0)),
                                course_seed=int(v), heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
                                force=True, command_line="linkforge study (select)", cache_dir=root / "cache",
-                               plots=bool(cfg["traverse"].get("plots", True)))
+                               plots=traverse_plots(cfg["traverse"]))
             done[str(v)] = {d: res["runs"][f"{limb}/{d}"]["summary"]["completed"] for d in tv["directions"]}
         cands.append({"policy": p.name, "training_seed": p.seed, "checkpoint": policy_checkpoint(cfg, p),
                       "completed": done, "total": sum(n for per in done.values() for n in per.values())})

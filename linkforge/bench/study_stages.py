@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from linkforge.bench.presets import traverse_plots
 from linkforge.bench.stages import Stage, hash_outputs
 from linkforge.bench.steering import HEADING_GAIN
 from linkforge.bench.training_stages import (
@@ -62,7 +63,8 @@ def traverse_stage(root: Path, cfg: dict, p: Policy, course_seed: int | None = N
     if held_out:
         tv["course_seed"] = int(course_seed)
     tv.pop("heldout_seeds", None)  # the seed list is not an input of one benchmark
-    plots = bool(tv.pop("plots", True))  # nor whether its figures are drawn
+    plots = traverse_plots(tv)  # nor whether its figures are drawn
+    tv.pop("plots", None)
     folder = f"traverse_seed{course_seed}/{p.name}" if held_out else f"traverse/{p.name}"
     ckpt = policy_checkpoint(cfg, p)
 

@@ -7,7 +7,7 @@ import json
 
 from linkforge.bench.paper_compare import CONTROLLED, render
 from linkforge.bench.paper_setup import LIMBS, NAME, config_path
-from linkforge.export.writer import sha256_file
+from tests.bench._committed import assert_stamped_stages_committed, assert_trainings_finished
 from tests.conftest import ROOT
 
 OUT = ROOT / "examples" / "paper_setup"
@@ -22,18 +22,9 @@ def test_the_committed_study_ran_todays_configuration():
 
 
 def test_every_stamped_stage_is_committed_and_every_training_finished():
-    stamps = [json.loads(p.read_text()) for p in sorted((STUDY / ".stamps").glob("*.json"))]
-    stamps = [s for s in stamps if not s["stage"].startswith("build/")]
-    assert {s["stage"].split("/")[0] for s in stamps} >= {"pretrain", "train", "capability", "traverse", "report"}
-    for s in stamps:
-        for rel, digest in s["files"].items():
-            assert sha256_file(STUDY / rel) == digest, rel
+    assert_stamped_stages_committed(STUDY, ("pretrain", "train", "capability", "traverse", "report"))
     cfg = json.loads((STUDY / "study.json").read_text())
-    for stage, its in (("pretrain", cfg["train"]["pretrain"]["iterations"]), ("train", cfg["train"]["iterations"])):
-        runs = sorted((STUDY / stage).glob("*_seed*"))
-        assert len(runs) == len(LIMBS) * cfg["policies"]
-        for run in runs:
-            assert [p.name for p in (run / "checkpoints").glob("model_*.pt")] == [f"model_{its}.pt"], run
+    assert_trainings_finished(STUDY, cfg, runs_per_stage=len(LIMBS) * cfg["policies"])
 
 
 def test_the_comparison_report_is_what_the_committed_folders_give():

@@ -9,8 +9,8 @@ import json
 import numpy as np
 import pytest
 
-from linkforge.export.writer import sha256_file
 from linkforge.terrain.course import CourseSpec
+from tests.bench._committed import assert_stamped_stages_committed, assert_trainings_finished
 from tests.conftest import ROOT
 
 STUDY = ROOT / "examples" / "study"
@@ -54,20 +54,11 @@ def test_each_policy_trained_on_its_own_seed_through_the_whole_recipe():
 
 def test_every_stamped_stage_is_committed_as_its_stamp_says():
     """The robots' builds are not committed (a rerun rebuilds them in seconds); every other stage's files are."""
-    stamps = [json.loads(p.read_text()) for p in sorted((STUDY / ".stamps").glob("*.json"))]
-    stamps = [s for s in stamps if not s["stage"].startswith("build/")]
-    assert {s["stage"].split("/")[0] for s in stamps} >= {"pretrain", "train", "capability", "traverse"}
-    for s in stamps:
-        for rel, digest in s["files"].items():
-            assert sha256_file(STUDY / rel) == digest, rel
+    assert_stamped_stages_committed(STUDY, ("pretrain", "train", "capability", "traverse"))
 
 
 def test_every_committed_training_is_finished():
-    cfg = _cfg()
-    for stage, its in (("pretrain", cfg["train"]["pretrain"]["iterations"]), ("train", cfg["train"]["iterations"])):
-        for run in sorted((STUDY / stage).glob("*_seed*")):
-            ckpts = sorted(p.name for p in (run / "checkpoints").glob("model_*.pt"))
-            assert ckpts == [f"model_{its}.pt"], run
+    assert_trainings_finished(STUDY, _cfg())
 
 
 @pytest.mark.parametrize("policy", ["bennett_seed0", "spherical_seed0"])
