@@ -3,9 +3,10 @@
 iterations, with each iteration's collect_s (env steps + policy acting) and learn_s (returns + the PPO update),
 the figures the runner writes to status.json. Variants, run one after another, interleaved --repeats times:
 
-  today      the env pins torch to env.torch_threads = 1 thread for the whole run (collect and update)
-  learn N    the update (alg.update) with torch on N threads, collecting on 1 (patched around the update here;
-             the runner has no such option)
+  today      the env pins torch to env.torch_threads = 1 thread while it collects; the update on
+             env.update_threads = 0: the run's physics threads (--threads; 0: every core)
+  learn N    env.update_threads = N: the update on N torch threads, collecting on 1 (learn 1: the update
+             on one thread, as before that setting)
   torch 0    env.torch_threads = 0: torch's default thread count for collect and update alike
 
     .venv/bin/python benchmarks/ppo_cost.py [--iterations 6] [--repeats 2] [--envs 512] [--json out.json]
@@ -33,26 +34,12 @@ def one(limb: str, envs: int, iterations: int, variant: str, threads: int) -> li
     over: dict = {"env": {"nthread": threads}}
     if variant == "torch 0":
         over["env"]["torch_threads"] = 0
-
-    def on_start(env, trainer, total):
-        if variant.startswith("learn "):
-            n = int(variant.split()[1])
-            inner = trainer.alg.update
-
-            def update(*a, **k):
-                before = torch.get_num_threads()
-                torch.set_num_threads(n)
-                try:
-                    return inner(*a, **k)
-                finally:
-                    torch.set_num_threads(before)
-
-            trainer.alg.update = update
-
+    if variant.startswith("learn "):
+        over["env"]["update_threads"] = int(variant.split()[1])
     with tempfile.TemporaryDirectory(prefix="linkforge-ppo-") as tmp:
         train(TrainRequest(limb=limb, terrain="flat", envs=envs, iterations=iterations, out=Path(tmp) / "run",
                            overrides=over | {"train": {"save_interval": 10**6}}),
-              callback=stats.append, on_start=on_start)
+              callback=stats.append)
     return stats[1:]  # the first iteration warms up (allocations, the first resets)
 
 
@@ -63,7 +50,7 @@ def main(argv=None):
     ap.add_argument("--iterations", type=int, default=6)
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--threads", type=int, default=0, help="physics threads (0: all cores)")
-    ap.add_argument("--variants", default="today,learn 2,torch 0")
+    ap.add_argument("--variants", default="today,learn 1,torch 0")
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv)
     variants = a.variants.split(",")

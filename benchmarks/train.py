@@ -14,6 +14,11 @@ thread each, so both see the machine's load; then both runs are measured with th
 evaluator and the ratio of their times to walk is printed:
 
     .venv/bin/python benchmarks/train.py --baseline HEAD~3 --limbs bennett,planar,spherical --out runs/ttw_vs
+
+With `--all-cores` the two trees' runs take turns instead, each alone on every core (`--threads 0`, what
+`linkforge train` does by default), the baseline's first for each limb:
+
+    .venv/bin/python benchmarks/train.py --baseline HEAD~1 --all-cores --limbs bennett,planar,spherical --iterations 170
 """
 
 from __future__ import annotations
@@ -75,8 +80,10 @@ def _train_cmd(python: str, limb: str, iterations: int, out: Path, threads: int)
             "--threads", str(threads), "--out", str(out), "--quiet"]
 
 
-def side_by_side(baseline: str, limbs: list[str], out: Path, iterations: int, robots: int, seconds: float) -> list[dict]:
-    """Each limb trained by this tree and by `baseline` at once (one thread each), then measured alike."""
+def side_by_side(baseline: str, limbs: list[str], out: Path, iterations: int, robots: int, seconds: float,
+                 all_cores: bool = False) -> list[dict]:
+    """Each limb trained by this tree and by `baseline` at once (one thread each), or one after the other on
+    every core (all_cores), then measured alike."""
     import os
     import tempfile
 
@@ -88,10 +95,14 @@ def side_by_side(baseline: str, limbs: list[str], out: Path, iterations: int, ro
                        capture_output=True)
         try:
             for limb in limbs:
-                runs = {"this tree": (repo, out / f"{limb}_this"), f"baseline {baseline}": (wt, out / f"{limb}_baseline")}
-                procs = [subprocess.Popen(_train_cmd(sys.executable, limb, iterations, run.absolute(), 1), cwd=tree,
-                                          env=dict(os.environ, PYTHONPATH=str(tree)))
-                         for tree, run in runs.values()]
+                runs = {f"baseline {baseline}": (wt, out / f"{limb}_baseline"), "this tree": (repo, out / f"{limb}_this")}
+                procs = []
+                for tree, run in runs.values():
+                    procs.append(subprocess.Popen(_train_cmd(sys.executable, limb, iterations, run.absolute(),
+                                                             0 if all_cores else 1),
+                                                  cwd=tree, env=dict(os.environ, PYTHONPATH=str(tree))))
+                    if all_cores and procs[-1].wait():
+                        raise SystemExit(f"a training of {limb} failed")
                 if any(p.wait() for p in procs):
                     raise SystemExit(f"a training of {limb} failed")
                 walk = {name: first_walk(measure(run, robots, seconds)) for name, (_, run) in runs.items()}
@@ -101,7 +112,8 @@ def side_by_side(baseline: str, limbs: list[str], out: Path, iterations: int, ro
                 rows.append(row)
         finally:
             subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", str(wt)], check=False)
-    print(f"\ntime to walk, one thread per run, side by side with {baseline}:")
+    how = "one run at a time on every core" if all_cores else "one thread per run, side by side"
+    print(f"\ntime to walk, {how}, against {baseline}:")
     print("| limb | this tree (min, iteration) | baseline (min, iteration) | ratio |\n|---|---|---|---|")
     for r in rows:
         ratio = (f"{r['this_min'] / r['baseline_min']:.2f}" if r["this_min"] and r["baseline_min"] else "n/a")
@@ -125,9 +137,12 @@ def main(argv=None):
     ap.add_argument("--json", type=Path, default=None)
     ap.add_argument("--baseline", default=None, help="A git revision to train side by side with (see above).")
     ap.add_argument("--limbs", default="bennett", help="Limbs of --baseline, comma-separated.")
+    ap.add_argument("--all-cores", action="store_true",
+                    help="--baseline: the two runs take turns, each on every core, instead of one thread each at once.")
     args = ap.parse_args(argv)
     if args.baseline:
-        return side_by_side(args.baseline, args.limbs.split(","), args.out, args.iterations, args.robots, args.seconds)
+        return side_by_side(args.baseline, args.limbs.split(","), args.out, args.iterations, args.robots, args.seconds,
+                            args.all_cores)
     run = args.run
     if run is None:
         run = args.out

@@ -46,6 +46,9 @@ DEFAULTS: dict = {
         "device": "cpu",
         "nthread": 0,  # physics threads, 0: one per core
         "torch_threads": 1,  # torch threads with the CPU backend (0: torch's default)
+        # torch threads of PPO's update with the CPU backend, while no physics runs (0: the run's physics threads,
+        # env.nthread, i.e. every core unless --threads says otherwise; ignored with torch_threads = 0)
+        "update_threads": 0,
         "send_timeouts": True,
     },
     "sim": {
@@ -387,6 +390,7 @@ def validate(cfg: dict) -> None:
     _int_in("seed", e["seed"], 0, MAX_SEED)
     _int_in("env.nthread", e["nthread"], 0, 4096)
     _int_in("env.torch_threads", e["torch_threads"], 0, 4096)
+    _int_in("env.update_threads", e["update_threads"], 0, 4096)
     _positive("env.episode_length_s", e["episode_length_s"])
     if cfg["terrain"]["kind"] != "custom":  # custom: a Terrain handed to the env
         try:

@@ -38,6 +38,27 @@ def rsl_train_cfg(cfg: dict) -> dict:
     return t
 
 
+def update_threads(cfg: dict) -> int:
+    """Torch threads for PPO's update (0: leave torch as the env set it). The env pins torch to
+    env.torch_threads (1) while it steps, since torch's workers beside the rollout threads slow the physics;
+    the update runs while no physics does, on env.update_threads (0: the run's physics threads)."""
+    e = cfg["env"]
+    if e["backend"] != "mujoco" or int(e.get("torch_threads", 1)) == 0:
+        return 0
+    return int(e.get("update_threads", 0)) or int(e["nthread"]) or os.cpu_count() or 1
+
+
+@contextlib.contextmanager
+def _torch_threads(n: int):
+    before = torch.get_num_threads()
+    if n:
+        torch.set_num_threads(n)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
 class Trainer:
     def __init__(self, env, cfg: dict, run_dir: Path | None, device: str = "cpu"):
         from rsl_rl.runners import OnPolicyRunner
@@ -144,7 +165,8 @@ class Trainer:
                         ep_logs.setdefault(k, []).append(float(v.float().mean()) if torch.is_tensor(v) else float(v))
                 t1 = time.time()
                 alg.compute_returns(obs)
-            loss = alg.update()
+            with _torch_threads(update_threads(self.cfg)):
+                loss = alg.update()
             t2 = time.time()
             self.iteration += 1
             n = env.num_envs * steps * int(os.environ.get("WORLD_SIZE", "1"))

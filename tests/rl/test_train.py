@@ -2,6 +2,7 @@
 the checkpoint loads as a policy and exports to TorchScript and ONNX that agree with it."""
 
 import json
+import os
 
 import pytest
 import torch
@@ -75,3 +76,39 @@ def test_config_files_load_for_every_limb():
         assert cfg["control"]["stiffness"] == 20.0 and cfg["control"]["damping"] == 0.5
         assert cfg["control"]["action_scale"] == 0.25 and cfg["sim"]["decimation"] == 4 and cfg["sim"]["dt"] == 0.005
     assert load_config("bennett-wheel")["control"]["torque_scale"] == 1.5
+
+
+def test_the_update_runs_on_its_own_threads_and_trains_the_same_weights(tmp_path, robot_cache):
+    """env.update_threads: PPO's update on 2 torch threads while the env steps on its 1 (env.torch_threads),
+    and the weights equal those of a run whose update had one thread."""
+    from linkforge.rl.runner import train, update_threads
+
+    seen, weights = {}, {}
+    for n in (1, 2):
+        def on_start(env, trainer, total, n=n):
+            inner = trainer.alg.update
+
+            def update(*a, **k):
+                seen.setdefault(n, set()).add(torch.get_num_threads())
+                return inner(*a, **k)
+
+            trainer.alg.update = update
+
+        over = {"env": {"nthread": 1, "update_threads": n},
+                "train": {"num_steps_per_env": 8, "algorithm": {"num_mini_batches": 1, "num_learning_epochs": 1}}}
+        train(limb="bennett", terrain="flat", envs=64, iterations=1, out=tmp_path / f"u{n}", seed=0, overrides=over,
+              on_start=on_start, cache_dir=robot_cache)
+        assert torch.get_num_threads() == 1  # the env's, again after the update
+        weights[n] = torch.load(tmp_path / f"u{n}" / "checkpoints" / "model_1.pt", weights_only=False)
+    assert seen == {1: {1}, 2: {2}}
+    for part in ("actor_state_dict", "critic_state_dict"):
+        a, b = weights[1][part], weights[2][part]
+        assert all(torch.equal(a[k], b[k]) for k in a), part
+    cfg = load_config("bennett")
+    assert update_threads(cfg) == (os.cpu_count() or 1)  # 0: the run's physics threads, every core by default
+    assert update_threads(load_config("bennett", {"env": {"nthread": 1}})) == 1
+    assert update_threads(load_config("bennett", {"env": {"torch_threads": 0}})) == 0  # torch's default throughout
+    from linkforge.rl.config import ConfigError
+
+    with pytest.raises(ConfigError, match="update_threads"):
+        load_config("bennett", {"env": {"update_threads": -1}})
