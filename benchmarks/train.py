@@ -141,8 +141,11 @@ def main(argv=None):
                     help="--baseline: the two runs take turns, each on every core, instead of one thread each at once.")
     args = ap.parse_args(argv)
     if args.baseline:
-        return side_by_side(args.baseline, args.limbs.split(","), args.out, args.iterations, args.robots, args.seconds,
+        rows = side_by_side(args.baseline, args.limbs.split(","), args.out, args.iterations, args.robots, args.seconds,
                             args.all_cores)
+        if args.json:
+            args.json.write_text(json.dumps(rows, indent=1) + "\n")
+        return rows
     run = args.run
     if run is None:
         run = args.out
