@@ -61,6 +61,8 @@ def appearing(controlled: list[Verdict], setup: list[Verdict]) -> list[str]:
 def _cell(v: Verdict | None) -> str:
     if v is None:
         return "not run"
+    if v.verdict == UNMEASURED:  # what it lacks, in place of a figure it has not
+        return f"**{v.verdict}**: {v.detail or v.measured}"
     holds = f" ({'; '.join(v.holds)})" if v.holds else ""
     return f"**{v.verdict}**{holds}: {v.measured}"
 

@@ -141,6 +141,9 @@ def test_the_study_runs_under_the_repository_set_up(tmp_path):
     cmp = render({CONTROLLED: out, "paper-repository": out}, tmp_path / "cmp")
     assert cmp.split("## Which policies walk")[0].count("\n| ") == 1 + 7 and "`paper-repository` (`../study/report.md`)" in cmp
     assert "No claim appears under `paper-repository`" in cmp  # the same folder twice: nothing appears
+    # a claim the Bennett-and-planar folder cannot judge says what it lacks, in both columns
+    row = next(line for line in cmp.splitlines() if line.startswith("| Forward completion time"))
+    assert row.count("**not measured**: needs forward runs of all three limbs") == 2, row
 
 
 def test_a_claim_appears_when_the_set_up_shows_it_and_the_controlled_study_does_not(tmp_path):
