@@ -1,6 +1,8 @@
 """Where env.step's time goes between the physics: each part's wall time per policy step, measured in the
 env's own loop (walking, the training config, the shipped Bennett policy acting, as benchmarks/env.py),
-and the state read timed twice more: right after a rollout call and again at once, warm.
+and the state read timed twice more: right after a rollout call and again at once, warm. The figure: the own
+code's time per step, and its ratio to the time the env's target (95% of raw physics, benchmarks/env.py)
+leaves it beside this loop's rollout call.
 
 The parts: the rollout call itself, the backend's copies around it, the motors' read-out (torque, speed,
 energy), the state read (`_refresh`, again after resets), rewards, observations, terminations, resets,
@@ -27,6 +29,7 @@ from linkforge.rl.policy import load_policy
 
 POLICY = Path(__file__).resolve().parents[1] / "examples" / "policies" / "bennett"
 OBS = 48  # the shipped policy's observations (height samples follow them)
+TARGET = 0.95  # benchmarks/env.py's target: env.step at this share of raw physics
 # (label, owner attribute path on the env, method): the timed parts, outermost first
 PARTS = (("motor read-out", "actuators", "advance"), ("backend copies", "backend", "step"),
          ("state read", "", "_refresh"), ("rewards", "", "_compute_reward"),
@@ -85,6 +88,9 @@ def split(env: LinkforgeEnv, policy, steps: int) -> dict:
     inner = sum(ms[p[0]] for p in PARTS) + ms["rollout"]
     ms["rest of env.step"] = ms["env.step"] - inner
     ms["own code"] = ms["env.step"] - ms["rollout"]
+    # what benchmarks/env.py's target (the env at >= 95% of raw physics) leaves the own code, were raw physics
+    # this loop's rollout call: a lower bound on how far the own code is from the target
+    ms["own code budget at 95%"] = ms["rollout"] * (1 / TARGET - 1)
     return ms
 
 
@@ -124,10 +130,12 @@ def main(argv=None):
         ms["state read after a rollout"], ms["state read repeated"] = read_cold_warm(env, args.steps)
         env.close()
         out[terrain] = ms
+        budget = ms["own code budget at 95%"]
         print(f"{terrain}: env.step {ms['env.step']:.3f} ms, the rollout call {ms['rollout']:.3f} ms, "
-              f"own code {ms['own code']:.3f} ms ({100 * ms['own code'] / ms['env.step']:.1f}%)")
+              f"own code {ms['own code']:.3f} ms ({100 * ms['own code'] / ms['env.step']:.1f}%), "
+              f"{ms['own code'] / budget:.2f}x the {budget:.3f} ms that {100 * TARGET:.0f}% of raw physics leaves it")
         for k, v in ms.items():
-            if k not in ("env.step", "rollout", "own code"):
+            if k not in ("env.step", "rollout", "own code", "own code budget at 95%"):
                 print(f"  {k:<28} {v:7.3f} ms")
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=1) + "\n")

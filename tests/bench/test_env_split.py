@@ -25,4 +25,5 @@ def test_the_parts_split_env_step_and_the_state_read_is_timed_cold_and_warm(tmp_
     assert abs(sum(ms[p] for p in parts) + ms["rollout"] - ms["env.step"]) < 1e-9
     assert ms["state read"] > 0 and ms["rewards"] > 0 and ms["observations"] > 0
     assert ms["state read after a rollout"] > 0 and ms["state read repeated"] > 0
-    assert "own code" in capsys.readouterr().out
+    assert abs(ms["own code budget at 95%"] - ms["rollout"] * (1 / 0.95 - 1)) < 1e-9
+    assert "of raw physics leaves it" in capsys.readouterr().out
