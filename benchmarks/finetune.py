@@ -53,34 +53,25 @@ def reference_rows(ref: str) -> list[dict]:
 
 def study_rows(root: Path) -> list[dict]:
     """Every fine-tune of the study on the validation courses, measured now."""
-    from linkforge.bench.steering import HEADING_GAIN
-    from linkforge.bench.training_stages import all_policies, finetune_run, policy_checkpoint
-    from linkforge.bench.traverse import run_traverse
+    from linkforge.bench.selection import validation_runs
+    from linkforge.bench.training_stages import finetune_run, policies_of
 
     cfg = json.loads((root / "study.json").read_text())
-    tv = cfg["traverse"]
-    dirs = list(tv["directions"])
+    dirs = list(cfg["traverse"]["directions"])
+    of = 2 * int(cfg["traverse"]["robots"]) * len(dirs)
     rows = []
     with tempfile.TemporaryDirectory(prefix="finetune_validation_") as tmp:
-        for p in all_policies(cfg):
-            done = {d: 0 for d in dirs}
-            for v in COURSES:
-                res = run_traverse(limbs=[p.limb], policies={p.limb: root / policy_checkpoint(cfg, p)},
-                                   robots=int(tv["robots"]), directions=dirs, seed=int(cfg["seed"]),
-                                   out=Path(tmp) / f"{p.name}_course{v}", time_limit=float(tv["time_limit"]),
-                                   command_speed=float(tv["speed"]), stall_time=float(tv.get("stall_time", 20.0)),
-                                   course_seed=v, heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
-                                   force=True, command_line="benchmarks/finetune.py", cache_dir=Path(tmp) / "cache",
-                                   plots=False)
-                for d in dirs:
-                    done[d] += res["runs"][f"{p.limb}/{d}"]["summary"]["completed"]
-            st = json.loads((root / finetune_run(cfg, p).stage / "status.json").read_text())
-            row = {"limb": p.limb, "policy": p.name, "iterations": int(st["iteration"]), "steps": int(st["steps"]),
-                   "wall_min": st["wall_s"] / 60, "completed": done, "total": sum(done.values()),
-                   "of": 2 * int(tv["robots"]) * len(dirs)}
-            rows.append(row)
-            print(f"  {p.name}: {row['completed']} of {row['of'] // len(dirs)} per direction, "
-                  f"fine-tune {row['wall_min']:.1f} min", file=sys.stderr, flush=True)
+        for limb in cfg["limbs"]:
+            cands = validation_runs(root, cfg, limb, Path(tmp), COURSES, Path(tmp) / "cache", False,
+                                    "benchmarks/finetune.py")
+            for p, c in zip(policies_of(cfg, limb), cands, strict=True):
+                done = {d: sum(c["completed"][str(v)][d] for v in COURSES) for d in dirs}
+                st = json.loads((root / finetune_run(cfg, p).stage / "status.json").read_text())
+                row = {"limb": p.limb, "policy": p.name, "iterations": int(st["iteration"]), "steps": int(st["steps"]),
+                       "wall_min": st["wall_s"] / 60, "completed": done, "total": c["total"], "of": of}
+                rows.append(row)
+                print(f"  {p.name}: {row['completed']} of {row['of'] // len(dirs)} per direction, "
+                      f"fine-tune {row['wall_min']:.1f} min", file=sys.stderr, flush=True)
     return rows
 
 

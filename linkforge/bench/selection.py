@@ -26,9 +26,11 @@ def choose(scores: list[int]) -> int:
     return max(range(len(scores)), key=lambda i: (scores[i], -i))
 
 
-def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict]:
-    """Every policy of the limb on every validation course: its completions per course and direction."""
-    from linkforge.bench.presets import traverse_plots
+def validation_runs(root: Path, cfg: dict, limb: str, out: Path, course_seeds, cache_dir: Path, plots: bool,
+                    command_line: str) -> list[dict]:
+    """Every policy of the limb (its checkpoint under the study folder `root`) on every course of `course_seeds`
+    with the study's traverse settings, each benchmark written to `out/<policy>_course<N>/`: its completions
+    per course and direction."""
     from linkforge.bench.steering import HEADING_GAIN
     from linkforge.bench.training_stages import policies_of, policy_checkpoint
     from linkforge.bench.traverse import run_traverse
@@ -37,18 +39,25 @@ def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict
     cands = []
     for p in policies_of(cfg, limb):
         done = {}
-        for v in cfg["select"]["course_seeds"]:
+        for v in course_seeds:
             res = run_traverse(limbs=[limb], policies={limb: root / policy_checkpoint(cfg, p)},
                                robots=int(tv["robots"]), directions=list(tv["directions"]), seed=int(cfg["seed"]),
-                               out=root / folder / f"{p.name}_course{v}", time_limit=float(tv["time_limit"]),
+                               out=out / f"{p.name}_course{v}", time_limit=float(tv["time_limit"]),
                                command_speed=float(tv["speed"]), stall_time=float(tv.get("stall_time", 20.0)),
                                course_seed=int(v), heading_gain=float(tv.get("heading_gain", HEADING_GAIN)),
-                               force=True, command_line="linkforge study (select)", cache_dir=root / "cache",
-                               plots=traverse_plots(cfg["traverse"]))
+                               force=True, command_line=command_line, cache_dir=cache_dir, plots=plots)
             done[str(v)] = {d: res["runs"][f"{limb}/{d}"]["summary"]["completed"] for d in tv["directions"]}
         cands.append({"policy": p.name, "training_seed": p.seed, "checkpoint": policy_checkpoint(cfg, p),
                       "completed": done, "total": sum(n for per in done.values() for n in per.values())})
     return cands
+
+
+def _validation_runs(root: Path, cfg: dict, limb: str, folder: str) -> list[dict]:
+    """The selection stage's runs: the study's validation courses, written under its folder."""
+    from linkforge.bench.presets import traverse_plots
+
+    return validation_runs(root, cfg, limb, root / folder, cfg["select"]["course_seeds"], root / "cache",
+                           traverse_plots(cfg["traverse"]), "linkforge study (select)")
 
 
 def selection_stage(root: Path, cfg: dict, limb: str) -> Stage:
